@@ -10,6 +10,13 @@ study:
 
 points:
   n_points: 199                 # NTM good-lattice points for PDEM
+  lattice: adapted              # generating vector that integrates the run's irregularity best
+  n_candidates: 256             # (besides every Korobov vector); the centred L2 discrepancy
+  score_filters:                # hardly predicts that error (see ttbpdem.points)
+    - {window: 0.0, derivative: 0}    # the profile
+    - {window: 20.0, derivative: 0}   # 20 m moving average: what a car body follows
+    - {window: 0.0, derivative: 2}    # curvature: what the wheel/rail force follows
+  score_dx: 1.0
   generator_criterion: centered_l2
   cell_centred: true
   cell_topology: torus

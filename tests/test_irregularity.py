@@ -84,3 +84,43 @@ def test_bad_inputs_name_the_argument():
                components=["vertical_profile", "gauge"])
     with pytest.raises(ValueError, match="gauge"):
         irregularity.harmonics_dataset(np.zeros((2, irregularity.dimension(sec))), sec)
+
+
+@pytest.mark.parametrize("window, derivative", [(20.0, 0), (0.0, 2), (8.0, 1)])
+def test_filtered_variance_against_an_ensemble_filtered_numerically(window, derivative):
+    # The sinc / Omega^d gains of filtered_variance against a moving average by the
+    # trapezoidal rule and derivatives by central differences of the raw ensemble
+    # (10,007-point lattice, 8 harmonics): within 2 %.
+    n_harm, n = 8, 10007
+    theta = points.korobov_lattice(n, 2 * n_harm, points.admissible_generators(n, 2 * n_harm)[7])
+    step = 0.01
+    x = np.arange(-window / 2 - 0.05, window / 2 + 0.05 + step / 2, step) + 23.0
+    c = _samples(theta, x, n_harm, partition="logarithmic")
+    for _ in range(derivative):
+        c = np.gradient(c, step, axis=1)
+    inside = np.abs(x - 23.0) <= window / 2 + 1e-9
+    value = (np.trapezoid(c[:, inside], x[inside], axis=1) / window if window > 0
+             else c[:, np.argmin(np.abs(x - 23.0))])
+    target = irregularity.filtered_variance(SPEC, "vertical_profile", (0.04, 3.14), window,
+                                            derivative)
+    assert (value**2).mean() == pytest.approx(target, rel=0.02)
+
+
+def test_quadrature_error_finds_what_the_discrepancy_misses():
+    # Default case (199 points, 16 dims, the run's 376 m of track): the CD-best Korobov
+    # set integrates the curvature variance badly where its 2-D projections alias with
+    # the phases Omega_i x (error 0.57, measured); random sets give 0.25-0.41; the
+    # adapted lattice, scored on the profile, its 20 m average and its curvature, 0.16.
+    from ttbpdem.stages import _lattice_score
+
+    cfg = load_config()
+    n, s = cfg["points"]["n_points"], irregularity.dimension(cfg["irregularity"])
+    score = _lattice_score(cfg, n)
+    h, _ = points.select_generator(n, s)
+    korobov_cd = score(points.korobov_lattice(n, s, h))
+    vec, adapted = points.select_lattice(n, s, "adapted", score=score, n_candidates=0,
+                                         rng=np.random.default_rng(0))
+    random = [score(np.random.default_rng(k).random((n, s))) for k in range(6)]
+    assert adapted == pytest.approx(score(points.rank1_lattice(n, vec)), rel=1e-12)
+    assert adapted < 0.2 < min(random)
+    assert korobov_cd > 0.5

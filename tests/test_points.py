@@ -95,3 +95,57 @@ def test_random_points_stable_in_sample_count():
     assert sob.shape == (16, 4) and np.all((sob > 0) & (sob < 1))
     with pytest.raises(ValueError, match="method"):
         points.random_points(4, 2, 0, method="halton")
+
+
+def test_rank1_lattice_generalises_korobov_and_keeps_permutation_columns():
+    n, s = 101, 5
+    h = points.admissible_generators(n, s)[3]
+    np.testing.assert_array_equal(points.rank1_lattice(n, points.korobov_vector(n, s, h)),
+                                  points.korobov_lattice(n, s, h))
+    vec = points.random_vectors(n, 7, 1, np.random.default_rng(0))[0]
+    assert vec[0] == 1 and len(set(vec.tolist())) == 7
+    centres = (2 * np.arange(1, n + 1) - 1) / (2 * n)
+    for col in points.rank1_lattice(n, vec).T:
+        np.testing.assert_allclose(np.sort(col), centres, rtol=0, atol=1e-15)
+    with pytest.raises(ValueError, match="not coprime"):
+        points.rank1_lattice(400, [1, 5])
+
+
+def test_cbc_beats_korobov_where_the_carmichael_limit_bites():
+    # n = 400 admits Korobov sets in 20 dims only with generators of order 20; the
+    # best has CD 0.160 (measured), a CBC vector 0.125, a random set about 0.19.
+    n, s = 400, 20
+    _, korobov = points.select_generator(n, s)
+    vec, cbc = points.cbc_vector(n, s)
+    assert cbc == pytest.approx(points.discrepancy(points.rank1_lattice(n, vec)), rel=1e-12)
+    assert cbc < 0.85 * korobov
+    assert cbc < min(points.discrepancy(np.random.default_rng(k).random((n, s)))
+                     for k in range(3))
+    # and it goes beyond the limit where Korobov cannot
+    assert points.cbc_vector(400, 24)[0].size == 24
+
+
+def test_cbc_steps_are_exact_minima():
+    # The greedy step: no other unit gives the first j + 1 coordinates a lower CD.
+    n, s = 61, 4
+    vec, disc = points.cbc_vector(n, s)
+    last = [points.discrepancy(points.rank1_lattice(n, [*vec[:-1], h]))
+            for h in range(1, n) if h not in vec[:-1]]
+    assert disc == pytest.approx(min(last), rel=1e-12)
+
+
+def test_adapted_lattice_minimises_the_score_over_korobov_and_random_candidates():
+    n, s = 89, 6
+    rng = np.random.default_rng(4)
+    vec, merit = points.select_lattice(n, s, "adapted", score=points.discrepancy,
+                                       n_candidates=20, rng=rng)
+    assert merit == pytest.approx(points.discrepancy(points.rank1_lattice(n, vec)), rel=1e-12)
+    # every Korobov vector is a candidate, so the CD-best one cannot win against it ...
+    assert merit <= points.select_generator(n, s)[1] + 1e-15
+    # ... and the random candidates are scored too
+    randoms = points.random_vectors(n, s, 20, np.random.default_rng(4))
+    assert merit <= min(points.discrepancy(points.rank1_lattice(n, v)) for v in randoms) + 1e-15
+    with pytest.raises(ValueError, match="adapted"):
+        points.select_lattice(n, s, "adapted")
+    with pytest.raises(ValueError, match="points.lattice"):
+        points.select_lattice(n, s, "sobol")

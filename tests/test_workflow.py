@@ -10,6 +10,7 @@ import yaml
 
 ROOT = Path(__file__).resolve().parents[1]
 SNAKEMAKE = [sys.executable, "-m", "snakemake", "--cores", "2", "--directory", str(ROOT)]
+TARGETS = ["figures", "mcm_irregularities"]  # the first stages of both sample sets
 
 
 def _jobs(output: str) -> dict[str, int]:
@@ -25,7 +26,7 @@ def study(tmp_path_factory):
     cfg.write_text(yaml.safe_dump({"study": {"results": str(tmp / "results")}}))
     files = ["--configfile", str(ROOT / "config/config.yaml"), str(ROOT / "config/ci.yaml"),
              str(cfg)]
-    subprocess.run([*SNAKEMAKE, "figures", *files], check=True, capture_output=True, text=True)
+    subprocess.run([*SNAKEMAKE, *TARGETS, *files], check=True, capture_output=True, text=True)
     return tmp, files
 
 
@@ -37,21 +38,22 @@ def _dry(args):
 
 def test_first_stages_produce_their_files(study):
     tmp, _ = study
-    for name in ("points.nc", "mcm_points.nc", "irregularities.nc", "figures/spectra.png",
+    for name in ("points.nc", "mcm_points.nc", "irregularities.nc", "mcm_irregularities.nc",
+                 "figures/spectra.png",
                  "figures/irregularity_psd.png"):
         assert (tmp / "results" / name).stat().st_size > 0
 
 
 def test_nothing_to_do_after_a_run(study):
     _, files = study
-    res = subprocess.run([*SNAKEMAKE, "--dry-run", "figures", *files], check=True,
+    res = subprocess.run([*SNAKEMAKE, "--dry-run", *TARGETS, *files], check=True,
                          capture_output=True, text=True)
     assert "Nothing to be done" in res.stdout + res.stderr
 
 
 def test_forcerun_reruns_just_that_stage_and_its_consumers(study):
     _, files = study
-    jobs = _dry(["figures", "--forcerun", "irregularities", *files])
+    jobs = _dry([*TARGETS, "--forcerun", "irregularities", *files])
     assert set(jobs) == {"irregularities", "figures"}
 
 
@@ -59,8 +61,17 @@ def test_changing_the_spectrum_reruns_only_what_depends_on_it(study):
     tmp, files = study
     spec = tmp / "spectrum.yaml"
     spec.write_text("irregularity:\n  spectrum: chinese_high_speed\n")
-    jobs = _dry(["figures", *files, str(spec)])
-    assert set(jobs) == {"irregularities", "figures"}  # the points do not depend on it
+    jobs = _dry([*TARGETS, *files, str(spec)])
+    # the adapted lattice is scored on the spectrum; the MCM points are not
+    assert set(jobs) == {"points", "irregularities", "mcm_irregularities", "figures"}
+
+
+def test_changing_the_pdem_point_set_leaves_monte_carlo_alone(study):
+    tmp, files = study
+    more = tmp / "more_points.yaml"
+    more.write_text("points:\n  n_points: 37\n")
+    jobs = _dry([*TARGETS, *files, str(more)])
+    assert set(jobs) == {"points", "irregularities", "figures"}
 
 
 def test_bad_config_fails_before_any_work(tmp_path):

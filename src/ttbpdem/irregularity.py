@@ -24,6 +24,7 @@ from typing import Any
 import numpy as np
 import xarray as xr
 from numpy.typing import NDArray
+from scipy import integrate
 
 from .spectra import COMPONENT_UNITS, COMPONENTS, Spectrum, get_spectrum
 
@@ -268,6 +269,79 @@ def irregularity_dataset(theta: NDArray[np.float64], x: NDArray[np.float64],
     return ds
 
 
+def filtered_variance(spectrum: Spectrum, component: str, band: Sequence[float],
+                      window: float = 0.0, derivative: int = 0) -> float:
+    """Exact ensemble variance of a component after a moving average and a derivative.
+
+    A moving average over ``window`` m multiplies the harmonic ``Omega`` by
+    ``sinc(Omega L / 2)``, the ``d``-th derivative by ``Omega^d``, so the variance
+    is ``int S(Omega) sinc^2(Omega L / 2) Omega^(2 d) dOmega`` over the band
+    (``window = 0, derivative = 0``: the SHF variance itself; ``derivative = 2``: the
+    curvature that drives the wheel/rail force).
+    """
+    def integrand(w: float) -> float:
+        return float(spectrum.density(np.array([w]), component)[0]
+                     * _filter_gain(np.array(w), window, derivative) ** 2)
+
+    breaks = np.geomspace(band[0], band[1], 32)[1:-1]
+    return integrate.quad(integrand, band[0], band[1], points=breaks, limit=500)[0]
+
+
+def _filter_gain(frequency: NDArray[np.float64], window: float, derivative: int
+                 ) -> NDArray[np.float64]:
+    return np.sinc(frequency * window / (2 * np.pi)) * frequency**derivative
+
+
+def quadrature_error(theta: NDArray[np.float64], probability: NDArray[np.float64],
+                     section: Mapping[str, Any], x: NDArray[np.float64],
+                     filters: Sequence[Mapping[str, float]] = ({"window": 0.0, "derivative": 0},)
+                     ) -> float:
+    """How well a weighted point set integrates the SHF irregularity along a track.
+
+    The worst, over track positions ``x``, components and ``filters``, of the
+    point set's error in the ensemble mean (relative to the std) and variance
+    (relative to the exact variance, :func:`filtered_variance`) of the stationary,
+    filtered irregularity. Useful filters: the raw profile, a 20 m moving average
+    (the wavelengths a car body follows) and the curvature (``derivative: 2``, what
+    the wheel/rail force follows). A lattice that aliases with the harmonics'
+    phases ``Omega_i x`` at some ``x`` shows it here, long before a simulation.
+
+    Parameters
+    ----------
+    theta : ndarray, shape (n_points, dimension(section))
+    probability : ndarray, shape (n_points,)
+    section : mapping
+        The ``irregularity`` config section.
+    x : ndarray
+        Track positions, m.
+    filters : sequence of mappings
+        Each with ``window`` (moving-average length, m) and ``derivative``
+        (order of the derivative along the track).
+
+    Returns
+    -------
+    float
+        Largest relative error (dimensionless).
+    """
+    h = harmonics_dataset(theta, section)
+    spectrum = get_spectrum(section["spectrum"], section["half_gauge"])
+    p = np.asarray(probability, dtype=float)
+    worst = 0.0
+    for name in h["component"].values:
+        c = h.sel(component=name)
+        freq = c["frequency"].values
+        for f in filters:
+            window, derivative = float(f["window"]), int(f["derivative"])
+            amp = c["amplitude"].values * _filter_gain(freq, window, derivative)
+            # each derivative shifts the phase by pi/2
+            z = synthesize(x, freq, c["phase"].values + derivative * np.pi / 2, amp)
+            var = filtered_variance(spectrum, str(name), section["band"], window, derivative)
+            mean = p @ z
+            worst = max(worst, float(np.max(np.abs(mean)) / np.sqrt(var)),
+                        float(np.max(np.abs(p @ z**2 / var - 1.0))))
+    return worst
+
+
 def track_grid(extent: tuple[float, float], dx: float) -> NDArray[np.float64]:
     """Uniform track positions covering ``extent`` with step ``dx`` (m)."""
     if dx <= 0:
@@ -279,5 +353,6 @@ def track_grid(extent: tuple[float, float], dx: float) -> NDArray[np.float64]:
 __all__ = [
     "COMPONENTS", "PARTITIONS", "band_edges", "dimension", "envelope", "fields",
     "harmonics_dataset", "irregularity_dataset", "map_harmonics", "modulation_envelope",
-    "rail_irregularities", "shf_amplitudes", "synthesize", "track_grid",
+    "quadrature_error", "rail_irregularities", "shf_amplitudes", "filtered_variance",
+    "synthesize", "track_grid",
 ]

@@ -1,14 +1,28 @@
 """Representative point sets: NTM good lattice points with assigned probabilities.
 
 The PDEM point set of Yu & Mao (2017) section 3.1 is a good lattice point (GLP)
-set in the Korobov form of Eq. (35),
+set, Eq. (35): a rank-1 lattice with generating vector ``h``,
 
-    theta_{q,j} = frac((2 q H^(j-1) - 1) / (2 n)),   q = 1..n,  j = 1..s,
+    theta_{q,j} = frac((2 q h_j - 1) / (2 n)),   q = 1..n,  j = 1..s,
 
-(the cell-centred variant; ``cell_centred=False`` gives ``frac(q H^(j-1) / n)``),
-with the generator ``H`` chosen among the admissible ones by the lowest
-discrepancy. Each point carries the probability of its Voronoi cell (Eqs. 40-41).
-Plain pseudo-random (or scrambled Sobol') points with equal weights serve MCM.
+(the cell-centred variant; ``cell_centred=False`` gives ``frac(q h_j / n)``).
+Two constructions of ``h`` are offered:
+
+* Korobov form ``h_j = H^(j-1) mod n`` [1]_, with ``H`` the admissible generator of
+  lowest discrepancy. For ``n = 400`` it admits at most 20 dimensions and only weak
+  sets there (:func:`max_distinct_dimension`).
+* Component-by-component (CBC) [5]_: ``h_1 = 1`` and each further ``h_j`` the unit
+  mod ``n`` that minimises the discrepancy of the first ``j`` coordinates. It works
+  for any ``n`` and ``s < phi(n)``.
+* Problem-adapted: the candidate (every admissible Korobov vector and a seeded set
+  of random generating vectors) that minimises a caller's score, e.g. the SHF
+  quadrature error along the track
+  (:func:`ttbpdem.irregularity.quadrature_error`). Discrepancies measure the
+  uniformity of all projections alike and hardly predict that error: over the 48
+  admissible Korobov vectors for ``n = 400, s = 20`` their correlation was -0.24.
+
+Each point carries the probability of its Voronoi cell (Eqs. 40-41). Plain
+pseudo-random (or scrambled Sobol') points with equal weights serve MCM.
 
 References
 ----------
@@ -21,18 +35,23 @@ References
        parameters. Structural Safety 59, 20-31.
 .. [4] Li J., Chen J. (2009) Stochastic Dynamics of Structures. Wiley, ch. 6
        (assigned probabilities of representative points).
+.. [5] Sloan I.H., Reztsov A.V. (2002) Component-by-component construction of good
+       lattice rules. Math. Comp. 71, 263-273.
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from math import gcd
 
 import numpy as np
 from numpy.typing import NDArray
 from scipy.spatial import cKDTree
 from scipy.stats import qmc
+from tqdm.auto import tqdm
 
 TOPOLOGIES: tuple[str, ...] = ("torus", "cube")
+CONSTRUCTIONS: tuple[str, ...] = ("adapted", "korobov", "cbc")
 CRITERIA: tuple[str, ...] = ("centered_l2", "wrap_around_l2", "mixture_l2", "l2_star")
 _SCIPY_METHOD = {"centered_l2": "CD", "wrap_around_l2": "WD", "mixture_l2": "MD",
                  "l2_star": "L2-star"}
@@ -103,61 +122,185 @@ def _is_prime(p: int) -> bool:
     return p > 1 and all(p % d for d in range(2, int(p**0.5) + 1))
 
 
-def korobov_lattice(n: int, s: int, generator: int, cell_centred: bool = True
-                    ) -> NDArray[np.float64]:
-    """Korobov good lattice point set of Eq. (35).
+def rank1_lattice(n: int, vector: NDArray[np.int64] | list[int], cell_centred: bool = True
+                  ) -> NDArray[np.float64]:
+    """Good lattice point set of Eq. (35) with generating vector ``vector``.
 
     Parameters
     ----------
     n : int
         Number of points.
-    s : int
-        Dimension.
-    generator : int
-        ``H``, coprime to ``n``.
+    vector : sequence of int, length s
+        Generating vector ``h``, each entry coprime to ``n``.
     cell_centred : bool
-        Use ``frac((2 q H^(j-1) - 1) / (2 n))`` (no point on the cube's boundary)
-        instead of ``frac(q H^(j-1) / n)``.
+        Use ``frac((2 q h_j - 1) / (2 n))`` (no point on the cube's boundary)
+        instead of ``frac(q h_j / n)``.
 
     Returns
     -------
     ndarray, shape (n, s)
-        Points in the unit hypercube.
+        Points in the unit hypercube; each column is a permutation of the ``n``
+        cell centres (or of ``k / n``).
     """
     _check_count("n", n, 2)
-    _check_count("s", s, 1)
-    if gcd(generator, n) != 1:
-        raise ValueError(f"generator {generator} is not coprime to n = {n}")
-    powers = np.array([pow(generator, j, n) for j in range(s)], dtype=np.int64)
+    h = np.asarray(vector, dtype=np.int64).ravel()
+    if h.size == 0:
+        raise ValueError("the generating vector is empty")
+    bad = [int(v) for v in h if gcd(int(v), n) != 1]
+    if bad:
+        raise ValueError(f"generating vector entries {bad} are not coprime to n = {n}")
     q = np.arange(1, n + 1, dtype=np.int64)[:, None]
-    residue = (q * powers[None, :]) % n  # exact integer arithmetic
+    residue = (q * (h[None, :] % n)) % n  # exact integer arithmetic
     if cell_centred:
         return ((2 * residue - 1) % (2 * n)) / (2.0 * n)
     return residue / float(n)
 
 
+def korobov_vector(n: int, s: int, generator: int) -> NDArray[np.int64]:
+    """Korobov generating vector ``(1, H, H^2, ..., H^(s-1)) mod n``."""
+    _check_count("s", s, 1)
+    return np.array([pow(generator, j, n) for j in range(s)], dtype=np.int64)
+
+
+def korobov_lattice(n: int, s: int, generator: int, cell_centred: bool = True
+                    ) -> NDArray[np.float64]:
+    """Korobov good lattice point set: :func:`rank1_lattice` of :func:`korobov_vector`."""
+    if gcd(generator, n) != 1:
+        raise ValueError(f"generator {generator} is not coprime to n = {n}")
+    return rank1_lattice(n, korobov_vector(n, s, generator), cell_centred)
+
+
+def _check_criterion(criterion: str) -> str:
+    if criterion not in CRITERIA:
+        raise ValueError(f"criterion must be one of {CRITERIA}, got {criterion!r}")
+    return _SCIPY_METHOD[criterion]
+
+
 def select_generator(n: int, s: int, criterion: str = "centered_l2",
                      cell_centred: bool = True) -> tuple[int, float]:
-    """The admissible generator with the lowest discrepancy, and that discrepancy.
+    """The admissible Korobov generator with the lowest discrepancy, and that discrepancy.
 
     The discrepancies are scipy's (:func:`scipy.stats.qmc.discrepancy`) [2]_; the
     scan is over every admissible ``H`` (:func:`admissible_generators`).
     """
-    if criterion not in CRITERIA:
-        raise ValueError(f"criterion must be one of {CRITERIA}, got {criterion!r}")
+    method = _check_criterion(criterion)
     best = (0, np.inf)
     for h in admissible_generators(n, s):
-        d = qmc.discrepancy(korobov_lattice(n, s, h, cell_centred), method=_SCIPY_METHOD[criterion])
+        d = qmc.discrepancy(korobov_lattice(n, s, h, cell_centred), method=method)
         if d < best[1]:
             best = (h, float(d))
     return best
 
 
+def cbc_vector(n: int, s: int, criterion: str = "centered_l2", cell_centred: bool = True
+               ) -> tuple[NDArray[np.int64], float]:
+    """Generating vector by component-by-component construction [5]_, and its discrepancy.
+
+    ``h_1 = 1`` (any unit multiple of ``h`` gives the same point set); for
+    ``j = 2..s`` the unit mod ``n`` not yet used that gives the first ``j``
+    coordinates the lowest discrepancy (scipy's, [2]_) is appended. Greedy, so
+    not a global optimum, but each step is exact; the cost is about
+    ``phi(n) s`` discrepancy evaluations of ``O(n^2 s)`` (seconds for
+    ``n = 400, s = 20``).
+
+    Raises
+    ------
+    ValueError
+        If ``s`` exceeds the number of units mod ``n`` (columns would repeat).
+    """
+    _check_count("n_points", n, 3)
+    _check_count("dimension", s, 1)
+    method = _check_criterion(criterion)
+    units = [h for h in range(1, n) if gcd(h, n) == 1]
+    if s > len(units):
+        raise ValueError(f"points.n_points = {n} has {len(units)} units, fewer than the "
+                         f"{s} distinct columns needed")
+    columns = rank1_lattice(n, units, cell_centred)  # one column per candidate
+    index = {h: k for k, h in enumerate(units)}
+    chosen = [1]
+    disc = float(qmc.discrepancy(columns[:, :1], method=method))
+    for _ in range(1, s):
+        current = columns[:, [index[h] for h in chosen]]
+        best = (0, np.inf)
+        for h in units:
+            if h in chosen:
+                continue
+            d = qmc.discrepancy(np.column_stack([current, columns[:, index[h]]]),
+                                method=method)
+            if d < best[1]:
+                best = (h, float(d))
+        chosen.append(best[0])
+        disc = best[1]
+    return np.array(chosen, dtype=np.int64), disc
+
+
+def random_vectors(n: int, s: int, count: int, rng: np.random.Generator
+                   ) -> NDArray[np.int64]:
+    """``count`` random generating vectors: ``h_1 = 1``, then distinct units mod ``n``."""
+    _check_count("count", count, 0)
+    units = np.array([h for h in range(2, n) if gcd(h, n) == 1], dtype=np.int64)
+    if s - 1 > units.size:
+        raise ValueError(f"points.n_points = {n} has {units.size + 1} units, fewer than the "
+                         f"{s} distinct columns needed")
+    rows = [np.concatenate([[1], rng.choice(units, s - 1, replace=False)]) for _ in range(count)]
+    return np.array(rows, dtype=np.int64).reshape(count, s)
+
+
+def select_lattice(n: int, s: int, construction: str = "korobov",
+                   criterion: str = "centered_l2", cell_centred: bool = True,
+                   score: Callable[[NDArray[np.float64]], float] | None = None,
+                   n_candidates: int = 0, rng: np.random.Generator | None = None
+                   ) -> tuple[NDArray[np.int64], float]:
+    """Generating vector of the PDEM point set and its figure of merit.
+
+    Parameters
+    ----------
+    n, s : int
+        Number of points and dimension.
+    construction : {"korobov", "cbc", "adapted"}
+        ``"korobov"``: best admissible generator (:func:`select_generator`);
+        ``"cbc"``: :func:`cbc_vector`; both return the discrepancy (``criterion``).
+        ``"adapted"``: the candidate with the lowest ``score``, among every
+        admissible Korobov vector and ``n_candidates`` random vectors
+        (:func:`random_vectors` drawn from ``rng``); returns that score.
+    criterion : str
+        One of :data:`CRITERIA`.
+    cell_centred : bool
+        See :func:`rank1_lattice`.
+    score : callable, optional
+        ``score(points) -> float`` for an equal-weight point set; needed by
+        ``"adapted"``.
+    n_candidates : int
+        Random candidates for ``"adapted"``.
+    rng : numpy.random.Generator, optional
+        Source of the random candidates.
+    """
+    if construction not in CONSTRUCTIONS:
+        raise ValueError(f"points.lattice must be one of {CONSTRUCTIONS}, got {construction!r}")
+    if construction == "korobov":
+        h, d = select_generator(n, s, criterion, cell_centred)
+        return korobov_vector(n, s, h), d
+    if construction == "cbc":
+        return cbc_vector(n, s, criterion, cell_centred)
+    if score is None or rng is None:
+        raise ValueError("the 'adapted' construction needs a score and a random generator")
+    try:
+        korobov = [korobov_vector(n, s, h) for h in admissible_generators(n, s)]
+    except ValueError:  # no Korobov set has s distinct columns: random candidates only
+        korobov = []
+    candidates = [*korobov, *random_vectors(n, s, n_candidates, rng)]
+    if not candidates:
+        raise ValueError("the 'adapted' construction needs points.n_candidates > 0 here")
+    scores = [score(rank1_lattice(n, v, cell_centred))
+              for v in tqdm(candidates, desc="lattice candidates", mininterval=2.0)]
+    best = int(np.argmin(scores))
+    return np.asarray(candidates[best], dtype=np.int64), float(scores[best])
+
+
 def discrepancy(points: NDArray[np.float64], criterion: str = "centered_l2") -> float:
     """Discrepancy of an equal-weight point set in the unit cube (scipy's)."""
-    if criterion not in CRITERIA:
-        raise ValueError(f"criterion must be one of {CRITERIA}, got {criterion!r}")
-    return float(qmc.discrepancy(np.asarray(points, dtype=float), method=_SCIPY_METHOD[criterion]))
+    method = _check_criterion(criterion)
+    return float(qmc.discrepancy(np.asarray(points, dtype=float), method=method))
 
 
 def voronoi_probabilities(points: NDArray[np.float64], n_samples: int,

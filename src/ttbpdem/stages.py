@@ -27,37 +27,63 @@ def _point_coords(n: int, s: int) -> dict[str, Any]:
     }
 
 
+def _lattice_score(config: Mapping[str, Any], n: int):
+    """Score of an equal-weight point set: SHF quadrature error along the run's track."""
+    sec = config["irregularity"]
+    stationary = {**sec, "modulation": {**sec["modulation"], "enabled": False}}
+    x = irregularity.track_grid(layout.track_extent(config), float(config["points"]["score_dx"]))
+    weights = np.full(n, 1.0 / n)
+    filters = tuple(config["points"]["score_filters"])
+
+    def score(theta: np.ndarray) -> float:
+        return irregularity.quadrature_error(theta, weights, stationary, x, filters)
+
+    return score
+
+
 def point_set(config: Mapping[str, Any]) -> xr.Dataset:
     """Stage ``points``: NTM good lattice points with assigned probabilities.
 
-    The generator is the admissible one of lowest discrepancy; the probabilities
-    are the Voronoi-cell measures (:func:`ttbpdem.points.voronoi_probabilities`).
+    The generating vector follows ``points.lattice``
+    (:func:`ttbpdem.points.select_lattice`); with ``adapted`` it is the candidate
+    that integrates the run's SHF irregularity best
+    (:func:`ttbpdem.irregularity.quadrature_error`). The probabilities are the
+    Voronoi-cell measures (:func:`ttbpdem.points.voronoi_probabilities`).
     """
     sec = config["points"]
     seed = int(config["study"]["seed"])
     n, s = int(sec["n_points"]), irregularity.dimension(config["irregularity"])
     start = time.perf_counter()
-    h, disc = points.select_generator(n, s, sec["generator_criterion"], sec["cell_centred"])
-    theta = points.korobov_lattice(n, s, h, sec["cell_centred"])
+    score = _lattice_score(config, n)
+    vector, merit = points.select_lattice(
+        n, s, sec["lattice"], sec["generator_criterion"], sec["cell_centred"], score=score,
+        n_candidates=int(sec["n_candidates"]), rng=np.random.default_rng([seed, 2]))
+    theta = points.rank1_lattice(n, vector, sec["cell_centred"])
     prob = points.voronoi_probabilities(theta, int(sec["voronoi_samples"]),
                                         np.random.default_rng([seed, 0]), sec["cell_topology"])
-    random_disc = points.discrepancy(points.random_points(n, s, seed), sec["generator_criterion"])
+    random_theta = points.random_points(n, s, seed)
     ds = xr.Dataset(
         {
             "theta": (("point", "dim"), theta,
                       {"units": "1", "long_name": "point in the unit hypercube"}),
             "probability": (("point",), prob,
                             {"units": "1", "long_name": "assigned probability (Voronoi cell)"}),
+            "generating_vector": (("dim",), vector,
+                                  {"units": "1", "long_name": "lattice generating vector h"}),
         },
         coords=_point_coords(n, s),
         attrs={
-            "method": "Korobov good lattice points (Eq. 35)" + (
+            "method": f"good lattice points (Eq. 35), {sec['lattice']} generating vector" + (
                 ", cell-centred" if sec["cell_centred"] else ""),
+            "lattice": sec["lattice"],
+            "selection_merit": merit,
             "cell_topology": sec["cell_topology"],
-            "generator": h,
             "discrepancy_criterion": sec["generator_criterion"],
-            "discrepancy": disc,
-            "discrepancy_of_random_set": random_disc,
+            "discrepancy": points.discrepancy(theta, sec["generator_criterion"]),
+            "discrepancy_of_random_set": points.discrepancy(random_theta,
+                                                            sec["generator_criterion"]),
+            "shf_quadrature_error": score(theta),
+            "shf_quadrature_error_of_random_set": score(random_theta),
             "gf_discrepancy": points.gf_discrepancy(theta, prob),
             "wall_time_s": time.perf_counter() - start,
         },
@@ -264,15 +290,20 @@ def _run_compare(config: Mapping[str, Any], inputs: Mapping[str, str],
 def _run_points(config: Mapping[str, Any], inputs: Mapping[str, str],
                 outputs: Mapping[str, str], threads: int, wildcards: Mapping[str, str]
                 ) -> None:
-    write_dataset(point_set(config), outputs["pdem"])
-    write_dataset(mcm_point_set(config), outputs["mcm"])
+    write_dataset(point_set(config), outputs["points"])
+
+
+def _run_mcm_points(config: Mapping[str, Any], inputs: Mapping[str, str],
+                    outputs: Mapping[str, str], threads: int, wildcards: Mapping[str, str]
+                    ) -> None:
+    write_dataset(mcm_point_set(config), outputs["points"])
 
 
 def _run_irregularities(config: Mapping[str, Any], inputs: Mapping[str, str],
                         outputs: Mapping[str, str], threads: int,
                         wildcards: Mapping[str, str]) -> None:
-    for key in ("pdem", "mcm"):
-        write_dataset(irregularities(config, read_dataset(inputs[key])), outputs[key])
+    write_dataset(irregularities(config, read_dataset(inputs["points"])),
+                  outputs["irregularities"])
 
 
 def _run_figures(config: Mapping[str, Any], inputs: Mapping[str, str],
@@ -331,9 +362,11 @@ def _run_speed_sweep(config: Mapping[str, Any], inputs: Mapping[str, str],
 
 _STAGES: dict[str, Callable[..., None]] = {
     "points": _run_points,
+    "mcm_points": _run_mcm_points,
     "contact_table": _run_contact_table,
     "contact_figures": _run_contact_figures,
     "irregularities": _run_irregularities,
+    "mcm_irregularities": _run_irregularities,
     "simulate": _run_simulate,
     "deterministic": _run_deterministic,
     "speed_sweep": _run_speed_sweep,

@@ -1,7 +1,7 @@
 rule pdem:
     input:
         samples=sample_files("pdem"),
-        points=rules.points.output.pdem,
+        points=rules.points.output.points,
     output:
         density=results("pdem/{response}.nc"),
     params:

@@ -1,6 +1,6 @@
 rule figures:
     input:
-        irregularities=rules.irregularities.output.pdem,
+        irregularities=rules.irregularities.output.irregularities,
     output:
         spectra=report(results("figures/spectra.png"), caption="../report/spectra.rst", category="Inputs"),
         samples=report(results("figures/irregularity_samples.png"), caption="../report/samples.rst", category="Inputs"),

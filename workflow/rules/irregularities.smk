@@ -1,10 +1,8 @@
 rule irregularities:
     input:
-        pdem=rules.points.output.pdem,
-        mcm=rules.points.output.mcm,
+        points=rules.points.output.points,
     output:
-        pdem=results("irregularities.nc"),
-        mcm=results("mcm_irregularities.nc"),
+        irregularities=results("irregularities.nc"),
     params:
         irregularity=config["irregularity"],
         train=config["train"],
@@ -24,3 +22,14 @@ rule irregularities:
         "../envs/ttbpdem.yaml"
     script:
         "../scripts/stage.py"
+
+
+use rule irregularities as mcm_irregularities with:
+    input:
+        points=rules.mcm_points.output.points,
+    output:
+        irregularities=results("mcm_irregularities.nc"),
+    log:
+        results("logs/mcm_irregularities.log"),
+    benchmark:
+        results("benchmarks/mcm_irregularities.tsv")

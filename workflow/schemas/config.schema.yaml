@@ -80,11 +80,37 @@ properties:
         minimum: 3
         default: 199
         description: "number of NTM good lattice points (PDEM representative points)"
+      lattice:
+        enum: [adapted, korobov, cbc]
+        default: adapted
+        description: "generating vector of the good lattice points: 'adapted' = the Korobov or random candidate that integrates the run's SHF irregularity best (mean and variance along the track); 'korobov' / 'cbc' = lowest discrepancy (generator_criterion) in Korobov form / component by component"
+      n_candidates:
+        type: integer
+        minimum: 0
+        default: 256
+        description: "random generating vectors tried by lattice: adapted (besides every admissible Korobov vector)"
+      score_filters:
+        type: array
+        minItems: 1
+        default: [{window: 0.0, derivative: 0}, {window: 20.0, derivative: 0}, {window: 0.0, derivative: 2}]
+        description: "filtered irregularities whose mean and variance along the track the adapted lattice must integrate: the raw profile, a 20 m moving average (car-body wavelengths) and the curvature (wheel/rail force)"
+        items:
+          type: object
+          additionalProperties: false
+          required: [window, derivative]
+          properties:
+            window: {type: number, minimum: 0, description: "moving-average length, m (0: none)"}
+            derivative: {type: integer, minimum: 0, maximum: 4, description: "order of the derivative along the track"}
+      score_dx:
+        type: number
+        exclusiveMinimum: 0
+        default: 1.0
+        description: "track-position step (m) of the adapted lattice's score"
       generator_criterion:
         enum: [centered_l2, wrap_around_l2, mixture_l2, l2_star]
         default: centered_l2
-        description: "discrepancy minimised when choosing the Korobov generator"
-      cell_centred: {type: boolean, default: true, description: "use frac((2 q H^j - 1) / 2n)"}
+        description: "discrepancy minimised by lattice: korobov or cbc (and reported for every lattice)"
+      cell_centred: {type: boolean, default: true, description: "use frac((2 q h_j - 1) / 2n)"}
       cell_topology:
         enum: [torus, cube]
         default: torus
