@@ -7,9 +7,9 @@ study:
   name: paper-planar
   results: results/paper-planar
 points:
-  n_points: 400                 # the paper's count. lambda(400) = 20: only order-20 generators fit 20 dims,
-                                # and the best has CD 0.160 (random: 0.192); its PDEM std drifts from MCM
-                                # late in the run (see the issue notes). A prime count (401) admits better sets.
+  n_points: 400                 # the paper's count. lambda(400) = 20: Korobov sets fit 20 dims only with
+                                # order-20 generators, and the CD-best one aliases with the SHF phases late
+                                # in the run (SHF quadrature error 0.53); the adapted lattice (default) 0.18.
   mcm:
     n_samples: 9999
 irregularity:

@@ -149,3 +149,21 @@ def test_adapted_lattice_minimises_the_score_over_korobov_and_random_candidates(
         points.select_lattice(n, s, "adapted")
     with pytest.raises(ValueError, match="points.lattice"):
         points.select_lattice(n, s, "sobol")
+
+
+def test_point_stage_exact_torus_weights_and_reported_merits():
+    from ttbpdem.config import load_config
+    from ttbpdem.stages import point_set
+
+    m = 20_000
+    cfg = load_config(overrides={"points": {"n_points": 31, "n_candidates": 8,
+                                            "voronoi_samples": m},
+                                 "irregularity": {"n_harmonics": 2}})
+    ds = point_set(cfg)
+    n = 31
+    np.testing.assert_array_equal(ds["probability"].values, np.full(n, 1 / n))
+    # the Monte Carlo cell estimate agrees with 1/n within 5 standard errors
+    assert ds.attrs["voronoi_estimate_max_rel_deviation"] < 5 * np.sqrt(n / m)
+    np.testing.assert_array_equal(ds["theta"].values,
+                                  points.rank1_lattice(n, ds["generating_vector"].values))
+    assert ds.attrs["shf_quadrature_error"] == ds.attrs["selection_merit"]

@@ -48,7 +48,9 @@ def point_set(config: Mapping[str, Any]) -> xr.Dataset:
     (:func:`ttbpdem.points.select_lattice`); with ``adapted`` it is the candidate
     that integrates the run's SHF irregularity best
     (:func:`ttbpdem.irregularity.quadrature_error`). The probabilities are the
-    Voronoi-cell measures (:func:`ttbpdem.points.voronoi_probabilities`).
+    Voronoi-cell measures: exactly ``1/n`` on the torus (the cells of a rank-1
+    lattice are congruent there), estimated in the cube
+    (:func:`ttbpdem.points.voronoi_probabilities`).
     """
     sec = config["points"]
     seed = int(config["study"]["seed"])
@@ -59,8 +61,12 @@ def point_set(config: Mapping[str, Any]) -> xr.Dataset:
         n, s, sec["lattice"], sec["generator_criterion"], sec["cell_centred"], score=score,
         n_candidates=int(sec["n_candidates"]), rng=np.random.default_rng([seed, 2]))
     theta = points.rank1_lattice(n, vector, sec["cell_centred"])
-    prob = points.voronoi_probabilities(theta, int(sec["voronoi_samples"]),
-                                        np.random.default_rng([seed, 0]), sec["cell_topology"])
+    estimate = points.voronoi_probabilities(theta, int(sec["voronoi_samples"]),
+                                            np.random.default_rng([seed, 0]),
+                                            sec["cell_topology"])
+    # On the torus a rank-1 lattice is a group: every Voronoi cell is a translate of
+    # the cell of 0, so P = 1/n exactly; the Monte Carlo estimate stays as a check.
+    prob = np.full(n, 1.0 / n) if sec["cell_topology"] == "torus" else estimate
     random_theta = points.random_points(n, s, seed)
     ds = xr.Dataset(
         {
@@ -78,6 +84,7 @@ def point_set(config: Mapping[str, Any]) -> xr.Dataset:
             "lattice": sec["lattice"],
             "selection_merit": merit,
             "cell_topology": sec["cell_topology"],
+            "voronoi_estimate_max_rel_deviation": float(np.max(np.abs(estimate / prob - 1))),
             "discrepancy_criterion": sec["generator_criterion"],
             "discrepancy": points.discrepancy(theta, sec["generator_criterion"]),
             "discrepancy_of_random_set": points.discrepancy(random_theta,

@@ -119,7 +119,7 @@ properties:
         type: integer
         minimum: 1000
         default: 200000
-        description: "auxiliary uniform sample size for the Voronoi-cell probabilities"
+        description: "auxiliary uniform sample size for the Voronoi-cell probabilities (estimated in the cube; on the torus they are exactly 1/n and the estimate is a check)"
       mcm:
         type: object
         additionalProperties: false
