@@ -82,3 +82,19 @@ def test_null_response_removes_an_inherited_one():
                                                "carbody4_acceleration": None}})
     assert "carbody3_displacement" not in cfg["responses"]
     assert "span1_deflection" in cfg["responses"]
+
+
+def test_point_set_that_cannot_have_distinct_columns(raw):
+    # lambda(400) = 20: a Korobov set cannot have 22 distinct columns; other lattices can
+    def korobov_22(c):
+        c["points"].update(n_points=400, lattice="korobov")
+        c["irregularity"].update(n_harmonics=11)
+
+    _check(raw, korobov_22, "points.lattice", "at most 20", "adapted", "cbc")
+    cfg = copy.deepcopy(raw)
+    cfg["points"].update(n_points=400, lattice="cbc")
+    cfg["irregularity"].update(n_harmonics=11)
+    validate_config(cfg)
+    _check(raw, lambda c: (c["points"].update(n_points=7), c["irregularity"].update(n_harmonics=4)),
+           "points.n_points", "6 units")
+    _check(raw, lambda c: c["points"].update(lattice="sobol"), "points.lattice", "adapted")

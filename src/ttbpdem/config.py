@@ -11,6 +11,7 @@ from __future__ import annotations
 import copy
 from collections.abc import Iterator, Mapping
 from functools import cache
+from math import gcd
 from importlib.resources import files
 from pathlib import Path
 from typing import Any
@@ -105,8 +106,35 @@ def _semantic_checks(config: Mapping[str, Any]) -> list[str]:
         if not v["Lt"] < v["Lc"] or 2 * (v["Lc"] + v["Lt"]) > v["L"]:
             problems.append(f"config key 'train.vehicle_types.{name}': need Lt < Lc and the "
                             f"wheelbase 2 (Lc + Lt) within the vehicle length L")
+    problems += _point_checks(config)
     problems += _response_checks(config)
     return problems
+
+
+def _point_checks(config: Mapping[str, Any]) -> list[str]:
+    from . import points
+
+    sec = config["points"]
+    n = int(sec["n_points"])
+    s = 2 * int(config["irregularity"]["n_harmonics"]) * len(config["irregularity"]["components"])
+    try:
+        points.admissible_generators(n, s)
+        korobov = True
+    except ValueError:
+        korobov = False
+    units = sum(1 for h in range(1, n) if gcd(h, n) == 1)
+    key = "config key 'points.lattice'"
+    if sec["lattice"] == "korobov" and not korobov:
+        return [f"{key}: n_points = {n} admits no Korobov lattice in {s} dimensions (at most "
+                f"{points.max_distinct_dimension(n)}); allowed: {list(points.CONSTRUCTIONS)} "
+                f"('adapted' and 'cbc' work for any n), or a prime n_points"]
+    if s > units:
+        return [f"config key 'points.n_points': {n} has {units} units, fewer than the {s} "
+                f"distinct lattice columns needed (2 * n_harmonics * components)"]
+    if sec["lattice"] == "adapted" and not korobov and sec["n_candidates"] == 0:
+        return [f"config key 'points.n_candidates': must be > 0 with lattice 'adapted' when "
+                f"n_points = {n} admits no Korobov lattice in {s} dimensions"]
+    return []
 
 
 #: Indices that select one series of each response variable, with their ranges.

@@ -112,7 +112,8 @@ def admissible_generators(n: int, s: int) -> list[int]:
         raise ValueError(
             f"points.n_points = {n} admits no Korobov lattice with {s} distinct columns "
             f"(at most {max_distinct_dimension(n)} for this n, Carmichael lambda({n})); "
-            f"use a prime point count such as {below + above} or fewer dimensions "
+            f"use points.lattice 'adapted' or 'cbc' (any n), a prime point count such as "
+            f"{below + above}, or fewer dimensions "
             f"(dimension = 2 * irregularity.n_harmonics * number of components)"
         )
     return gens
