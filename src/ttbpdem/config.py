@@ -11,8 +11,8 @@ from __future__ import annotations
 import copy
 from collections.abc import Iterator, Mapping
 from functools import cache
-from math import gcd
 from importlib.resources import files
+from math import gcd
 from pathlib import Path
 from typing import Any
 
