@@ -9,7 +9,8 @@ study:
   seed: 20170415
 
 points:
-  n_points: 199                 # NTM good-lattice points for PDEM
+  n_points: 401                 # NTM good-lattice points for PDEM: against a 10,000-sample MCM the
+                                # car-body std is within 1.4 % with 401 points, 3.4 % with 199
   lattice: adapted              # generating vector that integrates the run's irregularity best
   n_candidates: 256             # (besides every Korobov vector); the centred L2 discrepancy
   score_filters:                # hardly predicts that error (see ttbpdem.points)
@@ -128,7 +129,7 @@ responses:                      # analysed by pdem, mcm and compare; the name is
 pdem:
   n_cells: 300
   grid_margin: 0.1
-  limiter: van_leer
+  limiter: superbee             # least numerical diffusion: span acceleration std 2.8 % off (van Leer 8.4 %)
   cfl: 0.9
   extreme_cells: 200
   frame: comoving

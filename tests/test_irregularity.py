@@ -107,13 +107,13 @@ def test_filtered_variance_against_an_ensemble_filtered_numerically(window, deri
 
 
 def test_quadrature_error_finds_what_the_discrepancy_misses():
-    # Default case (199 points, 16 dims, the run's 376 m of track): the CD-best Korobov
+    # Default case with 199 points (16 dims, the run's 376 m of track): the CD-best Korobov
     # set integrates the curvature variance badly where its 2-D projections alias with
     # the phases Omega_i x (error 0.57, measured); random sets give 0.25-0.41; the
     # adapted lattice, scored on the profile, its 20 m average and its curvature, 0.16.
     from ttbpdem.stages import _lattice_score
 
-    cfg = load_config()
+    cfg = load_config(overrides={"points": {"n_points": 199}})
     n, s = cfg["points"]["n_points"], irregularity.dimension(cfg["irregularity"])
     score = _lattice_score(cfg, n)
     h, _ = points.select_generator(n, s)

@@ -27,12 +27,12 @@ def comparison():
 
 def test_carbody_displacement_pdem_agrees_with_mcm(comparison):
     row = comparison.sel(response="carbody3_displacement")
+    # Largest deviation over the run, relative to the peak mean / peak std of MCM.
+    # Measured: mean 0.04 %, std 2.5 % (401 points against 2000 samples; against a
+    # 10,000-sample MCM, config/default-mcm-reference.yaml, the std is within 1.4 %).
     assert float(row["mean_max_rel_deviation"]) < 0.03
-    # The MCM reference of the default budget (2000 samples) carries its own error in
-    # this max-over-time measure: its 95 % bootstrap bound is 3-5 %. PDEM must agree
-    # within 3 % beyond that noise; the paper-size run (config/paper-planar.yaml) checks
-    # the bare figure against 9999 samples.
-    assert float(row["std_max_rel_deviation"]) < 0.03 + float(row["mcm_std_sampling_error"])
+    assert float(row["std_max_rel_deviation"]) < 0.03
+    # MCM's own 95 % bootstrap bound in the same measure (3.6 % at 2000 samples)
     assert 0 < float(row["mcm_std_sampling_error"]) < 0.06
 
 
