@@ -12,7 +12,8 @@ points:
   n_points: 401                 # NTM good-lattice points for PDEM: against a 10,000-sample MCM the
                                 # car-body std is within 1.4 % with 401 points, 3.4 % with 199
   lattice: adapted              # generating vector that integrates the run's irregularity best
-  n_candidates: 256             # (besides every Korobov vector); the centred L2 discrepancy
+  n_candidates: 0               # random candidates besides every Korobov vector: none needed for a prime
+                                # count (401 points: Korobov H = 110 wins); the centred L2 discrepancy
   score_filters:                # hardly predicts that error (see ttbpdem.points)
     - {window: 0.0, derivative: 0}    # the profile
     - {window: 20.0, derivative: 0}   # 20 m moving average: what a car body follows
@@ -138,5 +139,5 @@ mcm:
   kde_bandwidth: scott
 
 dask:
-  batch_size: 250
+  batch_size: 1000                # few large batches: each Dask start-up and model build costs ~15 s
   scheduler_address: null

@@ -10,6 +10,7 @@ points:
   n_points: 400                 # the paper's count. lambda(400) = 20: Korobov sets fit 20 dims only with
                                 # order-20 generators, and the CD-best one aliases with the SHF phases late
                                 # in the run (SHF quadrature error 0.53); the adapted lattice (default) 0.18.
+  n_candidates: 256             # n = 400 admits only weak Korobov sets in 20 dims: random candidates win
   mcm:
     n_samples: 9999
 irregularity:
