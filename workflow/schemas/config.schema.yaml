@@ -330,7 +330,7 @@ properties:
     properties:
       n_cells: {type: integer, minimum: 3, default: 300, description: "cells of the response grid"}
       grid_margin: {$ref: "#/definitions/nonnegative", default: 0.1, description: "fraction of the sample range added on each side"}
-      limiter: {enum: [van_leer, minmod, superbee], default: superbee, description: "TVD flux limiter (superbee diffuses least: its std of fast responses is the points' own within 1 %)"}
+      limiter: {enum: [van_leer, minmod, superbee], default: superbee, description: "TVD flux limiter (superbee diffuses least: on 300 cells its std of the deck acceleration is 2.8 % from the points' own, van Leer's 8.5 %)"}
       cfl: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.9, description: "largest Courant number of a sub-step"}
       extreme_cells: {type: integer, minimum: 3, default: 200, description: "cells of the extreme-value grid"}
       frame: {enum: [comoving, fixed], default: comoving, description: "solve for the deviation from the weighted mean of the points (comoving) or on the response grid (fixed, as the paper)"}
