@@ -12,7 +12,6 @@ import copy
 from collections.abc import Iterator, Mapping
 from functools import cache
 from importlib.resources import files
-from math import gcd
 from pathlib import Path
 from typing import Any
 
@@ -112,28 +111,27 @@ def _semantic_checks(config: Mapping[str, Any]) -> list[str]:
 
 
 def _point_checks(config: Mapping[str, Any]) -> list[str]:
-    from . import points
+    from . import irregularity, points
 
     sec = config["points"]
     n = int(sec["n_points"])
-    s = 2 * int(config["irregularity"]["n_harmonics"]) * len(config["irregularity"]["components"])
-    try:
-        points.admissible_generators(n, s)
-        korobov = True
-    except ValueError:
-        korobov = False
-    units = sum(1 for h in range(1, n) if gcd(h, n) == 1)
-    key = "config key 'points.lattice'"
-    if sec["lattice"] == "korobov" and not korobov:
-        return [f"{key}: n_points = {n} admits no Korobov lattice in {s} dimensions (at most "
-                f"{points.max_distinct_dimension(n)}); allowed: {list(points.CONSTRUCTIONS)} "
-                f"('adapted' and 'cbc' work for any n), or a prime n_points"]
-    if s > units:
-        return [f"config key 'points.n_points': {n} has {units} units, fewer than the {s} "
+    s = irregularity.dimension(config["irregularity"])
+    n_units = len(points.units(n))
+    if s > n_units:
+        return [f"config key 'points.n_points': {n} has {n_units} units, fewer than the {s} "
                 f"distinct lattice columns needed (2 * n_harmonics * components)"]
-    if sec["lattice"] == "adapted" and not korobov and sec["n_candidates"] == 0:
-        return [f"config key 'points.n_candidates': must be > 0 with lattice 'adapted' when "
-                f"n_points = {n} admits no Korobov lattice in {s} dimensions"]
+    # Korobov sets are needed only by these two settings (their order scan is O(n^2)).
+    if sec["lattice"] == "korobov" or (sec["lattice"] == "adapted" and sec["n_candidates"] == 0):
+        try:
+            points.admissible_generators(n, s)
+        except ValueError:
+            if sec["lattice"] == "korobov":
+                return [f"config key 'points.lattice': n_points = {n} admits no Korobov lattice "
+                        f"in {s} dimensions (at most {points.max_distinct_dimension(n)}); "
+                        f"allowed: {list(points.CONSTRUCTIONS)} ('adapted' and 'cbc' work for "
+                        f"any n), or a prime n_points"]
+            return [f"config key 'points.n_candidates': must be > 0 with lattice 'adapted' "
+                    f"when n_points = {n} admits no Korobov lattice in {s} dimensions"]
     return []
 
 

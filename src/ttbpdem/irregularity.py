@@ -19,6 +19,7 @@ lower than its design position), lateral ones positive towards the left rail.
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
+from functools import cache
 from typing import Any
 
 import numpy as np
@@ -287,6 +288,15 @@ def filtered_variance(spectrum: Spectrum, component: str, band: Sequence[float],
     return integrate.quad(integrand, band[0], band[1], points=breaks, limit=500)[0]
 
 
+@cache
+def _exact_variance(spectrum: str, half_gauge: float, component: str,
+                    band: tuple[float, float], window: float, derivative: int) -> float:
+    """:func:`filtered_variance` by spectrum name, cached: the score of every lattice
+    candidate needs the same few values."""
+    return filtered_variance(get_spectrum(spectrum, half_gauge), component, band, window,
+                             derivative)
+
+
 def _filter_gain(frequency: NDArray[np.float64], window: float, derivative: int
                  ) -> NDArray[np.float64]:
     return np.sinc(frequency * window / (2 * np.pi)) * frequency**derivative
@@ -324,7 +334,6 @@ def quadrature_error(theta: NDArray[np.float64], probability: NDArray[np.float64
         Largest relative error (dimensionless).
     """
     h = harmonics_dataset(theta, section)
-    spectrum = get_spectrum(section["spectrum"], section["half_gauge"])
     p = np.asarray(probability, dtype=float)
     worst = 0.0
     for name in h["component"].values:
@@ -335,7 +344,8 @@ def quadrature_error(theta: NDArray[np.float64], probability: NDArray[np.float64
             amp = c["amplitude"].values * _filter_gain(freq, window, derivative)
             # each derivative shifts the phase by pi/2
             z = synthesize(x, freq, c["phase"].values + derivative * np.pi / 2, amp)
-            var = filtered_variance(spectrum, str(name), section["band"], window, derivative)
+            var = _exact_variance(section["spectrum"], float(section["half_gauge"]), str(name),
+                                  tuple(section["band"]), window, derivative)
             mean = p @ z
             worst = max(worst, float(np.max(np.abs(mean)) / np.sqrt(var)),
                         float(np.max(np.abs(p @ z**2 / var - 1.0))))
@@ -352,7 +362,7 @@ def track_grid(extent: tuple[float, float], dx: float) -> NDArray[np.float64]:
 
 __all__ = [
     "COMPONENTS", "PARTITIONS", "band_edges", "dimension", "envelope", "fields",
-    "harmonics_dataset", "irregularity_dataset", "map_harmonics", "modulation_envelope",
-    "quadrature_error", "rail_irregularities", "shf_amplitudes", "filtered_variance",
+    "filtered_variance", "harmonics_dataset", "irregularity_dataset", "map_harmonics",
+    "modulation_envelope", "quadrature_error", "rail_irregularities", "shf_amplitudes",
     "synthesize", "track_grid",
 ]

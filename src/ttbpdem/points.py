@@ -62,13 +62,16 @@ def _check_count(name: str, value: int, minimum: int) -> None:
         raise ValueError(f"{name} must be an integer >= {minimum}, got {value!r}")
 
 
+def units(n: int) -> list[int]:
+    """The units mod ``n``: ``1 <= h < n`` coprime to ``n`` (the admissible ``h_j``)."""
+    return [h for h in range(1, n) if gcd(h, n) == 1]
+
+
 def multiplicative_orders(n: int) -> dict[int, int]:
     """Multiplicative order of every unit ``h`` modulo ``n`` (``1 < h < n``)."""
     _check_count("n", n, 3)
     orders = {}
-    for h in range(2, n):
-        if gcd(h, n) != 1:
-            continue
+    for h in units(n)[1:]:
         k, p = 1, h
         while p != 1:
             p = p * h % n
@@ -212,18 +215,18 @@ def cbc_vector(n: int, s: int, criterion: str = "centered_l2", cell_centred: boo
     _check_count("n_points", n, 3)
     _check_count("dimension", s, 1)
     method = _check_criterion(criterion)
-    units = [h for h in range(1, n) if gcd(h, n) == 1]
-    if s > len(units):
-        raise ValueError(f"points.n_points = {n} has {len(units)} units, fewer than the "
+    candidates = units(n)
+    if s > len(candidates):
+        raise ValueError(f"points.n_points = {n} has {len(candidates)} units, fewer than the "
                          f"{s} distinct columns needed")
-    columns = rank1_lattice(n, units, cell_centred)  # one column per candidate
-    index = {h: k for k, h in enumerate(units)}
+    columns = rank1_lattice(n, candidates, cell_centred)  # one column per candidate
+    index = {h: k for k, h in enumerate(candidates)}
     chosen = [1]
     disc = float(qmc.discrepancy(columns[:, :1], method=method))
     for _ in range(1, s):
         current = columns[:, [index[h] for h in chosen]]
         best = (0, np.inf)
-        for h in units:
+        for h in candidates:
             if h in chosen:
                 continue
             d = qmc.discrepancy(np.column_stack([current, columns[:, index[h]]]),
@@ -239,11 +242,11 @@ def random_vectors(n: int, s: int, count: int, rng: np.random.Generator
                    ) -> NDArray[np.int64]:
     """``count`` random generating vectors: ``h_1 = 1``, then distinct units mod ``n``."""
     _check_count("count", count, 0)
-    units = np.array([h for h in range(2, n) if gcd(h, n) == 1], dtype=np.int64)
-    if s - 1 > units.size:
-        raise ValueError(f"points.n_points = {n} has {units.size + 1} units, fewer than the "
+    others = np.array(units(n)[1:], dtype=np.int64)
+    if s - 1 > others.size:
+        raise ValueError(f"points.n_points = {n} has {others.size + 1} units, fewer than the "
                          f"{s} distinct columns needed")
-    rows = [np.concatenate([[1], rng.choice(units, s - 1, replace=False)]) for _ in range(count)]
+    rows = [np.concatenate([[1], rng.choice(others, s - 1, replace=False)]) for _ in range(count)]
     return np.array(rows, dtype=np.int64).reshape(count, s)
 
 

@@ -27,7 +27,7 @@ def _point_coords(n: int, s: int) -> dict[str, Any]:
     }
 
 
-def _lattice_score(config: Mapping[str, Any], n: int):
+def _lattice_score(config: Mapping[str, Any], n: int) -> Callable[[np.ndarray], float]:
     """Score of an equal-weight point set: SHF quadrature error along the run's track."""
     sec = config["irregularity"]
     stationary = {**sec, "modulation": {**sec["modulation"], "enabled": False}}
