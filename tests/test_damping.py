@@ -6,7 +6,10 @@ decay of the deck after the train has left it.
 Before the coefficients were fitted to the coupled modes (from the whole-deck closed-form
 frequencies, applied to the girder matrices alone) the first mode had 4.845 % and the
 second 4.960 % of the configured 5 % in both models (the girder carries 96 % of the
-first mode's kinetic energy), and the free decay gave 4.845 %.
+first mode's kinetic energy), and the free decay gave 4.845 %. The same for the spatial
+model on the 3D bridge (:func:`ttbpdem.modes.deck_rayleigh`): its reference modes
+(``bridge.spatial.rayleigh_modes``) are found in the coupled model by MAC against the
+bridge alone's.
 
 Reference: Chopra A.K. (2012), Dynamics of Structures, 4th ed., Prentice Hall, Sec. 2.2
 (logarithmic decrement) and Sec. 11.4.1 (Rayleigh damping).
@@ -19,10 +22,12 @@ import pytest
 import scipy.sparse as sp
 
 from ttbpdem import layout
+from ttbpdem.bridge3d import spatial_bridge
 from ttbpdem.config import load_config
 from ttbpdem.contact.table import contact_table
 from ttbpdem.models import build, model_module
-from ttbpdem.modes import Modes, bridge_modes, model_modes
+from ttbpdem.modes import Modes, bridge_modes, matched_modes, model_modes
+from ttbpdem.track import bridge_track_mass
 
 ROOT = Path(__file__).resolve().parents[1]
 CASES = {"planar, 3 spans": ["config/config.yaml"],
@@ -32,13 +37,18 @@ CASES = {"planar, 3 spans": ["config/config.yaml"],
 TOLERANCE = 5e-4
 
 
+def _newmark(model) -> tuple[sp.csr_matrix, sp.csr_matrix]:
+    """The model's ``M`` (kg) and ``C`` (N s/m) from its Newmark values."""
+    indptr, indices, mass, damping = model.newmark
+    n = model.n_dofs
+    return (sp.csr_matrix((mass, indices, indptr), shape=(n, n)),
+            sp.csr_matrix((damping, indices, indptr), shape=(n, n)))
+
+
 def modal_damping(model, modes: Modes) -> np.ndarray:
     """``phi^T C phi / (2 omega phi^T M phi)`` of each mode, from the model's Newmark
     ``M`` and ``C`` values."""
-    indptr, indices, mass, damping = model.newmark
-    n = model.n_dofs
-    m = sp.csr_matrix((mass, indices, indptr), shape=(n, n))
-    c = sp.csr_matrix((damping, indices, indptr), shape=(n, n))
+    m, c = _newmark(model)
     phi = modes.shape
     return (np.einsum("ij,ij->i", phi, (c @ phi.T).T)
             / (4 * np.pi * modes.frequency * np.einsum("ij,ij->i", phi, (m @ phi.T).T)))
@@ -72,6 +82,47 @@ def test_bridge_modes_of_the_coupled_model_have_the_configured_damping(case):
     np.testing.assert_allclose(ratio, zeta, rtol=0, atol=TOLERANCE)
 
 
+#: The spatial model on the 3D bridge: the CI case (one span, the default reference modes
+#: 1 and 5 of that bridge: the pier/beam longitudinal mode and, at 11.5 Hz, a higher one)
+#: and the default three spans (Table 1's modes 1 and 5, the first vertical bending mode).
+DECK_CASES = {
+    "3D bridge, config/spatial-ci.yaml": (["config/config.yaml", "config/spatial-ci.yaml"],
+                                          {}),
+    "3D bridge, 3 spans": (["config/config.yaml", "config/spatial-ci.yaml"],
+                           {"n_spans": 3}),
+}
+
+
+@pytest.mark.parametrize("name", list(DECK_CASES))
+def test_3d_bridge_reference_modes_of_the_coupled_model_have_the_configured_damping(
+        name, table):
+    # measured (%), bridge-alone reference mode 1 / 5 in the coupled model:
+    #   one span:    before 5.0000 / 4.9484 (fitted to the bridge alone), after 5.0000 /
+    #                5.0012 (the track's dampers add 1e-3 points to the second)
+    #   three spans: before 5.0000 / 4.9091, after 5.0000 / 5.0001
+    # the longitudinal mode 1 has no track in it (the rails carry no axial DOF), mode 5
+    # 2.0 % (one span) and 3.6 % (three spans) of its kinetic energy. On three spans the
+    # coupled modes come in another order: the bridge's mode 5 is the coupled model's
+    # mode 4, so the reference modes are found by MAC, not by number
+    files, bridge = DECK_CASES[name]
+    config = load_config(*[ROOT / path for path in files], overrides={
+        "bridge": {**bridge, "spatial": {"enabled": True}}})
+    zeta = config["bridge"]["damping_ratio"]
+    model = build(config, table)
+    deck = spatial_bridge(config["bridge"], bridge_track_mass(config["track"]))
+    m, c = _newmark(model)
+    k = sp.csr_matrix((model.stiffness[2], model.stiffness[1], model.stiffness[0]),
+                      shape=m.shape)
+    shapes, frequency, mac, share = matched_modes(k, m, model.bridge_dofs, deck.mass,
+                                                  deck.reference_shapes,
+                                                  deck.reference_frequency)
+    assert np.all(mac > 0.99) and np.all(share > 0.95)
+    np.testing.assert_allclose(frequency, deck.reference_frequency, rtol=0.03)
+    ratio = (np.einsum("ij,ij->i", shapes, (c @ shapes.T).T)
+             / (4 * np.pi * frequency * np.einsum("ij,ij->i", shapes, (m @ shapes.T).T)))
+    np.testing.assert_allclose(ratio, zeta, rtol=0, atol=TOLERANCE)
+
+
 def test_girders_alone_give_the_reference_modes_exactly_the_ratio():
     # with the track's dampers off, the only damping is the girders' Rayleigh damping,
     # fitted to the two reference modes: their ratio is the configured one to the
@@ -102,19 +153,24 @@ def decay_damping(time: np.ndarray, deflection: np.ndarray) -> float:
     return -slope / np.hypot(slope, omega_d)
 
 
-@pytest.mark.parametrize("name", ["planar", "spatial"])
+@pytest.mark.parametrize("name", ["planar", "spatial", "spatial, 3D bridge"])
 def test_free_decay_after_the_train_has_left_has_the_configured_damping(name, table):
     # one tractor at 250 km/h on one span over a smooth track, run on until its trailing
     # wheelset is 100 m past the bridge (1.4 s, 14 half-cycles of the first mode after
     # 0.05 s of the higher modes' decay); measured 4.9994 % in both models (4.8445 %
     # before the fit to the coupled modes), the tolerance 0.02 percentage points takes
-    # in the higher modes and the track's dampers
+    # in the higher modes and the track's dampers. On the 3D bridge (its one span's
+    # first vertical bending mode is its mode 3, made a reference mode here) 5.0021 %
+    # (4.9112 % with the coefficients fitted to the bridge alone); 3 s more
+    kind = "planar" if name == "planar" else "spatial"
+    spatial = ({"spatial": {"enabled": True, "rayleigh_modes": [1, 3]}}
+               if name == "spatial, 3D bridge" else {})
     config = load_config(ROOT / "config/config.yaml", overrides={
-        "train": {"composition": ["tractor"]}, "bridge": {"n_spans": 1},
+        "train": {"composition": ["tractor"]}, "bridge": {"n_spans": 1, **spatial},
         "track": {"margin": 10.0}, "responses": {"carbody3_displacement": None,
                                                 "carbody4_acceleration": None},
-        "simulation": {"model": name, "start_before_bridge": 10.0, "exit_margin": 100.0}})
-    out = model_module(name).simulate(build(config, table), None, None)
+        "simulation": {"model": kind, "start_before_bridge": 10.0, "exit_margin": 100.0}})
+    out = model_module(kind).simulate(build(config, table), None, None)
     sim = config["simulation"]
     exit_time = (sim["start_before_bridge"] + config["bridge"]["span_length"]
                  + layout.axle_offsets(config).max()) / layout.speed(config)

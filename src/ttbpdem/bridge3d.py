@@ -22,6 +22,13 @@ section at its centre. Fig. 9 gives the torsion as "It = 289.8 G.Pa.m4": read as
 rigidity ``G It`` in GPa m4 (2.898e11 N m2), since ``It`` in m4 would exceed the polar
 moment ``Iy + Iz`` (96.85 m4), which no St Venant torsion constant can.
 
+Damping: Rayleigh ``alpha M + beta K`` of the whole bridge (girders, bearings, piers,
+foundations) plus the bearings' and foundations' discrete dampers. ``damping_ratio`` is
+what two reference modes get from the Rayleigh part (``bridge.spatial.rayleigh_modes``,
+numbered as the bridge alone's modes, Table 1): the bridge alone's modes in
+:func:`spatial_bridge`, their counterparts in the track-bridge model, which carry the
+track's mass, in the spatial model (:meth:`SpatialBridge.coupled_rayleigh`).
+
 Mass: the concrete ``density * A(x)`` plus the rest of the deck's mass per metre (track
 and secondary dead load), ``bridge.mass_per_length - density * A_mid`` less whatever
 track mass a coupled model carries on its own masses, spread evenly along the girder
@@ -47,7 +54,7 @@ from scipy.sparse.linalg import eigsh
 
 from ttbpdem.bridge import rayleigh_coefficients
 from ttbpdem.linalg import Assembler
-from ttbpdem.modes import RITZ_MARGIN, SHIFT_HZ, TOLERANCE
+from ttbpdem.modes import RITZ_MARGIN, SHIFT_HZ, TOLERANCE, deck_rayleigh
 from ttbpdem.track import (
     beam_element_matrices,
     hermite_shape,
@@ -110,11 +117,22 @@ class SpatialBridge:
 
     Attributes
     ----------
-    stiffness, mass, damping : scipy.sparse.csr_matrix, shape (n_dofs, n_dofs)
-        N/m, kg, N s/m (``damping``: Rayleigh ``alpha M + beta K`` plus the bearings'
-        and foundations' dampers), on DOF ``6 node + NODE_DOFS.index(name)``.
+    stiffness, mass : scipy.sparse.csr_matrix, shape (n_dofs, n_dofs)
+        N/m and kg, on DOF ``6 node + NODE_DOFS.index(name)``.
+    pier_stiffness : scipy.sparse.csr_matrix, shape (n_dofs, n_dofs)
+        The piers' and foundations' part of ``stiffness``, N/m.
+    discrete_damping : scipy.sparse.csr_matrix, shape (n_dofs, n_dofs)
+        The bearings' and foundations' dampers, N s/m.
     rayleigh : tuple of float
-        ``(alpha, beta)``, 1/s and s.
+        ``(alpha, beta)``, 1/s and s, that give the bridge alone's reference modes
+        ``damping_ratio`` (its Rayleigh part).
+    damping_ratio : float
+        ``bridge.damping_ratio``.
+    reference_shapes : ndarray, shape (2, n_dofs)
+        The bridge alone's reference modes (``bridge.spatial.rayleigh_modes``, numbered
+        from 1 by frequency as Table 1), mass-normalised.
+    reference_frequency : ndarray, shape (2,)
+        Their frequencies, Hz.
     node_xyz : ndarray, shape (n_nodes, 3)
         Node positions, m.
     girder_nodes : ndarray of int, shape (n_spans, elements_per_span + 1)
@@ -130,9 +148,12 @@ class SpatialBridge:
 
     stiffness: sp.csr_matrix
     mass: sp.csr_matrix
-    damping: sp.csr_matrix
     pier_stiffness: sp.csr_matrix
+    discrete_damping: sp.csr_matrix
     rayleigh: tuple[float, float]
+    damping_ratio: float
+    reference_shapes: np.ndarray
+    reference_frequency: np.ndarray
     node_xyz: np.ndarray
     girder_nodes: np.ndarray
     pier_nodes: np.ndarray
@@ -157,6 +178,41 @@ class SpatialBridge:
         """The vertical DOF at each span's mid-span, shape (n_spans,)."""
         mid = self.girder_nodes.shape[1] // 2
         return self.dof(self.girder_nodes[:, mid], "uz")
+
+    @property
+    def damping(self) -> sp.csr_matrix:
+        """The bridge alone's damping, N s/m: :meth:`rayleigh_damping` of
+        :attr:`rayleigh` (a coupled model fits its own coefficients,
+        :meth:`coupled_rayleigh`)."""
+        return self.rayleigh_damping(*self.rayleigh)
+
+    def rayleigh_damping(self, alpha: float, beta: float) -> sp.csr_matrix:
+        """The bridge's damping with Rayleigh coefficients ``alpha`` (1/s) and ``beta``
+        (s): ``alpha M + beta K`` plus the bearings' and foundations' dampers, N s/m."""
+        return (alpha * self.mass + beta * self.stiffness + self.discrete_damping).tocsr()
+
+    def coupled_rayleigh(self, stiffness: sp.spmatrix, mass: sp.spmatrix, dofs: np.ndarray
+                         ) -> tuple[float, float]:
+        """Rayleigh coefficients that give the modes of a coupled model that match the
+        bridge's reference modes (:attr:`reference_shapes`) ``damping_ratio`` from the
+        bridge's Rayleigh damping (:func:`ttbpdem.modes.deck_rayleigh`; the bearings'
+        and foundations' dampers and the coupled model's own add theirs on top).
+
+        Parameters
+        ----------
+        stiffness, mass : scipy.sparse matrix, shape (n_model, n_model)
+            The coupled model's ``K`` (N/m) and ``M`` (kg), the bridge's included.
+        dofs : ndarray of int, shape (n_dofs,)
+            Model DOF of each of the bridge's DOFs.
+
+        Returns
+        -------
+        alpha, beta : float
+            1/s and s, for :meth:`rayleigh_damping`.
+        """
+        return deck_rayleigh(stiffness, mass, dofs, self.stiffness, self.mass,
+                             self.reference_shapes, self.reference_frequency,
+                             self.damping_ratio)
 
 
 @dataclass(frozen=True)
@@ -369,6 +425,11 @@ def spatial_bridge(bridge: Mapping[str, Any], track_mass_per_length: float = 0.0
     Returns
     -------
     SpatialBridge
+        Its Rayleigh damping gives the bridge alone's modes ``bridge.spatial.
+        rayleigh_modes`` (numbered from 1 by frequency, Table 1: 1 and 5 by default, the
+        pier/beam longitudinal and the first vertical bending mode) ``damping_ratio``;
+        the spatial model refits the coefficients so that its coupled modes matching
+        those get it (:meth:`SpatialBridge.coupled_rayleigh`).
     """
     sp_cfg = bridge["spatial"]
     n_spans = int(bridge["n_spans"])
@@ -489,13 +550,17 @@ def spatial_bridge(bridge: Mapping[str, Any], track_mass_per_length: float = 0.0
     if len(modes) != 2 or not 1 <= modes[0] < modes[1]:
         raise ValueError(f"{where}.rayleigh_modes must be two mode numbers 1 <= i < j, "
                          f"got {modes}")
-    omega = 2.0 * np.pi * _eigen(stiffness, mass, modes[1])[0][[modes[0] - 1, modes[1] - 1]]
+    frequency, shapes = _eigen(stiffness, mass, modes[1])
+    reference = [modes[0] - 1, modes[1] - 1]
+    omega = 2.0 * np.pi * frequency[reference]
     # the whole model: each mode's m_i = 1 and k_i = omega_i^2
     alpha, beta = rayleigh_coefficients(zeta, omega, (1.0, 1.0), omega**2)
-    discrete = c_asm.matrix(n) if c_asm.vals else sp.csr_matrix((n, n))
-    damping = (alpha * mass + beta * stiffness + discrete).tocsr()
-    return SpatialBridge(stiffness=stiffness, mass=mass, damping=damping,
-                         pier_stiffness=piers, rayleigh=(alpha, beta), node_xyz=node_xyz,
+    discrete = (c_asm.matrix(n) if c_asm.vals else sp.csr_matrix((n, n))).tocsr()
+    return SpatialBridge(stiffness=stiffness, mass=mass,
+                         pier_stiffness=piers, discrete_damping=discrete,
+                         rayleigh=(alpha, beta), damping_ratio=zeta,
+                         reference_shapes=np.ascontiguousarray(shapes[:, reference].T),
+                         reference_frequency=frequency[reference], node_xyz=node_xyz,
                          girder_nodes=girder_nodes, pier_nodes=pier_nodes,
                          span_length=length,
                          track_eccentricity=float(sp_cfg["track_eccentricity"]),

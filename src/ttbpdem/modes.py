@@ -19,7 +19,10 @@ which for a simply supported span is the number of half-waves; any other is ``tr
 
 The girders' Rayleigh damping is fitted to these modes (:func:`coupled_rayleigh`): the
 configured ratio is the one the coupled model's lowest bridge modes of bending orders
-1 and 2 get from it, not the one the girder alone would have.
+1 and 2 get from it, not the one the girder alone would have. The 3D deck's
+(:func:`deck_rayleigh`) is fitted to the coupled modes that match, by the deck's share
+of their kinetic energy and the MAC of their deck part, its reference modes alone
+(``bridge.spatial.rayleigh_modes``); both fits are :func:`reference_rayleigh`.
 
 References
 ----------
@@ -45,7 +48,8 @@ from scipy.sparse.linalg import eigsh
 from .bridge import rayleigh_coefficients
 
 __all__ = ["Modes", "track_bridge_modes", "model_modes", "config_modes", "modes_dataset",
-           "bridge_modes", "coupled_rayleigh", "VehicleModes", "vehicle_modes", "SHIFT_HZ"]
+           "bridge_modes", "coupled_rayleigh", "deck_rayleigh", "matched_modes",
+           "reference_rayleigh", "VehicleModes", "vehicle_modes", "SHIFT_HZ"]
 
 #: Shift of the spectral transformation, Hz, as ``sigma = -(2 pi SHIFT_HZ)^2``: below
 #: every mode, so ``K - sigma M`` is positive definite even with a rigid-body mode.
@@ -136,6 +140,26 @@ def _describe(energy: np.ndarray, midspan: np.ndarray, order: int) -> str:
     return f"spans {names} vertical bending {order}" + (f" ({phases})" if order % 2 else "")
 
 
+def _lowest_modes(k: sp.csr_matrix, m: sp.csr_matrix, n_modes: int, ritz_margin: int
+                  ) -> tuple[np.ndarray, np.ndarray]:
+    """Eigenvalues (rad2/s2, ascending) and mass-normalised shapes (columns) of the
+    ``n_modes`` lowest modes of ``K phi = omega^2 M phi``, shift-invert Lanczos on
+    ``n_modes`` and ``ritz_margin`` more Ritz pairs (:func:`track_bridge_modes`)."""
+    n = k.shape[0]
+    # Lanczos on the n_modes wanted and a margin: where the last wanted mode lies in the
+    # track's cluster, its neighbours would stall ARPACK's convergence test on it
+    n_ritz = min(n - 2, max(2 * n_modes, n_modes + ritz_margin))
+    # a seeded starting vector (ARPACK's own is random): the same modes to the bit in
+    # every build, so the damping fitted to them (coupled_rayleigh) is too
+    eigenvalues, vectors = eigsh(k, k=n_ritz, M=m, sigma=-(2.0 * np.pi * SHIFT_HZ) ** 2,
+                                 which="LM", ncv=min(n - 1, 2 * n_ritz + 1), tol=TOLERANCE,
+                                 v0=np.random.default_rng(0).standard_normal(n))
+    order = np.argsort(eigenvalues)[:n_modes]
+    eigenvalues, vectors = eigenvalues[order], vectors[:, order]
+    vectors /= np.sqrt(np.einsum("ik,ik->k", vectors, m @ vectors))
+    return eigenvalues, vectors
+
+
 def track_bridge_modes(stiffness: Sequence[np.ndarray], mass: Sequence[np.ndarray],
                        midspan_dofs: np.ndarray, n_modes: int,
                        ritz_margin: int = RITZ_MARGIN) -> Modes:
@@ -162,17 +186,7 @@ def track_bridge_modes(stiffness: Sequence[np.ndarray], mass: Sequence[np.ndarra
     if not 1 <= n_modes < n:
         raise ValueError(f"n_modes must lie in [1, {n - 1}], got {n_modes}")
     k, m = _matrix(stiffness, n), _matrix(mass, n)
-    # Lanczos on the n_modes wanted and a margin: where the last wanted mode lies in the
-    # track's cluster, its neighbours would stall ARPACK's convergence test on it
-    n_ritz = min(n - 2, max(2 * n_modes, n_modes + ritz_margin))
-    # a seeded starting vector (ARPACK's own is random): the same modes to the bit in
-    # every build, so the damping fitted to them (coupled_rayleigh) is too
-    eigenvalues, vectors = eigsh(k, k=n_ritz, M=m, sigma=-(2.0 * np.pi * SHIFT_HZ) ** 2,
-                                 which="LM", ncv=min(n - 1, 2 * n_ritz + 1), tol=TOLERANCE,
-                                 v0=np.random.default_rng(0).standard_normal(n))
-    order = np.argsort(eigenvalues)[:n_modes]
-    eigenvalues, vectors = eigenvalues[order], vectors[:, order]
-    vectors /= np.sqrt(np.einsum("ik,ik->k", vectors, m @ vectors))
+    eigenvalues, vectors = _lowest_modes(k, m, n_modes, ritz_margin)
     vectors *= np.where(vectors[midspan_dofs].sum(axis=0) < 0, -1.0, 1.0)  # deck down
     kinetic = vectors * (m @ vectors)
     girders = _girders(m, np.asarray(midspan_dofs))
@@ -216,6 +230,53 @@ def bridge_modes(modes: Modes, orders: Sequence[int]) -> list[int]:
     return [int(f[0]) if f.size else -1 for f in found]
 
 
+def reference_rayleigh(shapes: np.ndarray, frequency: np.ndarray, part_dofs: np.ndarray,
+                       part_stiffness: np.ndarray | sp.spmatrix,
+                       part_mass: np.ndarray | sp.spmatrix, damping_ratio: float
+                       ) -> tuple[float, float]:
+    """Rayleigh coefficients of a part of a coupled model that give two of its modes the
+    damping ratio from the part's damping alone.
+
+    The part (the girders, the 3D deck) is damped by ``alpha M_p + beta K_p``, its own
+    mass and stiffness. The coefficients solve ``(alpha m_i + beta k_i) / (2 omega_i) =
+    damping_ratio`` (:func:`ttbpdem.bridge.rayleigh_coefficients`), ``m_i`` and ``k_i``
+    the part's share of the mass-normalised ``phi_i^T M phi_i`` and ``phi_i^T K phi_i``
+    of the coupled model: the modes' motion of the rest (the track), which that damping
+    does not reach, is left out (Chopra 2012, Sec. 11.4.1).
+
+    Parameters
+    ----------
+    shapes : ndarray, shape (2, n_dofs)
+        The two reference modes of the coupled model, mass-normalised (m kg^-1/2).
+    frequency : ndarray, shape (2,)
+        Their natural frequencies, Hz.
+    part_dofs : ndarray of int, shape (n_blocks, n_part)
+        Model DOFs of each block of the part (a span's girder; the one deck), in the
+        order of ``part_stiffness`` and ``part_mass``.
+    part_stiffness, part_mass : ndarray or scipy.sparse matrix, shape (n_part, n_part)
+        One block's stiffness (N/m) and mass (kg), the same for every block.
+    damping_ratio : float
+        In [0, 1).
+
+    Returns
+    -------
+    alpha, beta : float
+        s-1 and s, of ``C_p = alpha M_p + beta K_p`` for every block.
+    """
+    phi = shapes[:, part_dofs]  # (2, n_blocks, n_part)
+    m, k = _block_quadratic(phi, part_mass), _block_quadratic(phi, part_stiffness)
+    return rayleigh_coefficients(damping_ratio, 2.0 * np.pi * frequency, m, k)
+
+
+def _block_quadratic(phi: np.ndarray, matrix: np.ndarray | sp.spmatrix) -> np.ndarray:
+    """``sum_s phi[i, s] @ matrix @ phi[i, s]`` of ``phi`` (n_modes, n_blocks, n_part)."""
+    if sp.issparse(matrix):
+        flat = phi.reshape(-1, phi.shape[-1])
+        quad = np.einsum("bj,bj->b", flat, (matrix @ flat.T).T)
+        return quad.reshape(phi.shape[:2]).sum(axis=1)
+    return np.einsum("isj,jk,isk->i", phi, matrix, phi)
+
+
 def coupled_rayleigh(stiffness: sp.csr_matrix, mass: sp.csr_matrix, midspan_dofs: np.ndarray,
                      girder_dofs: np.ndarray, girder_stiffness: np.ndarray,
                      girder_mass: np.ndarray, damping_ratio: float,
@@ -229,16 +290,14 @@ def coupled_rayleigh(stiffness: sp.csr_matrix, mass: sp.csr_matrix, midspan_dofs
     moves with the girder), so coefficients fitted to the girder alone, or to the
     whole-deck frequencies, give the coupled modes less than the configured ratio (the
     planar 32 m span's first mode had 4.85 % of 5 %, the girder carrying 96 % of its
-    kinetic energy). Here the coefficients solve ``(alpha m_i + beta k_i) / (2 omega_i)
-    = damping_ratio`` (:func:`ttbpdem.bridge.rayleigh_coefficients`) for the coupled
-    model's lowest bridge mode of each bending order in ``orders``, ``m_i`` and ``k_i``
-    its girders' share of ``phi_i^T M phi_i`` and ``phi_i^T K phi_i``: those modes get
-    exactly ``damping_ratio`` from the girders, the track's physical dampers add their
-    own small share on top (1e-4 percentage points in the first mode on the default
-    slab track), and
-    the other modes follow the Rayleigh curve through the two (Chopra 2012, Sec.
-    11.4.1). With several equal spans the other modes of a reference mode's cluster get
-    the ratio to within the cluster's frequency spread.
+    kinetic energy). Here the coefficients are fitted (:func:`reference_rayleigh`) to the
+    coupled model's lowest bridge mode of each bending order in ``orders``: those modes
+    get exactly ``damping_ratio`` from the girders, the track's physical dampers add
+    their own small share on top (1e-4 percentage points in the first mode on the
+    default slab track), and the other modes follow the Rayleigh curve through the two
+    (Chopra 2012, Sec. 11.4.1). With several equal spans the other modes of a reference
+    mode's cluster get the ratio to within the cluster's frequency spread. The 3D deck's
+    counterpart is :func:`deck_rayleigh`.
 
     Parameters
     ----------
@@ -280,10 +339,141 @@ def coupled_rayleigh(stiffness: sp.csr_matrix, mass: sp.csr_matrix, midspan_dofs
                              f"girders) of bending order {orders[found.index(-1)]}; the "
                              f"lowest {n_modes} modes have none")
         n_modes *= 2  # track modes lie below a reference mode
-    phi = modes.shape[found][:, girder_dofs]  # (2, n_spans, n_girder)
-    m = np.einsum("isj,jk,isk->i", phi, girder_mass, phi)
-    k = np.einsum("isj,jk,isk->i", phi, girder_stiffness, phi)
-    return rayleigh_coefficients(damping_ratio, 2.0 * np.pi * modes.frequency[found], m, k)
+    return reference_rayleigh(modes.shape[found], modes.frequency[found], girder_dofs,
+                              girder_stiffness, girder_mass, damping_ratio)
+
+
+#: Mass-weighted MAC of a coupled mode's deck part with a bridge-alone mode above which
+#: the coupled mode is that bridge mode (:func:`matched_modes`).
+MAC_SHARE = 0.5
+
+#: The coupled modes searched for a bridge-alone mode reach at least this factor times
+#: its frequency (the track's mass and stiffness shift it by a few per cent).
+FREQUENCY_REACH = 1.5
+
+
+def matched_modes(stiffness: sp.spmatrix, mass: sp.spmatrix, part_dofs: np.ndarray,
+                  part_mass: sp.spmatrix, reference: np.ndarray, reference_frequency: np.ndarray
+                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The coupled model's modes that are the given modes of a part alone.
+
+    The coupled model's lowest modes (:func:`track_bridge_modes`' solver) are computed
+    until they reach :data:`FREQUENCY_REACH` times the highest ``reference_frequency``
+    (the coupled modes come in another order than the part's alone: on the default 3D
+    bridge, the track's mass takes the first vertical bending mode, the part's mode 5,
+    below the lateral mode 4). Of those with at least :data:`GIRDER_SHARE` of their
+    kinetic energy in the part, each reference mode ``psi`` is the one of highest
+    mass-weighted modal assurance criterion ``MAC = (psi^T M_p phi_p)^2 / ((psi^T M_p
+    psi) (phi_p^T M_p phi_p))`` of its part ``phi_p`` (0.99 and above on the 3D bridge,
+    below 0.01 for every other mode).
+
+    Parameters
+    ----------
+    stiffness, mass : scipy.sparse matrix, shape (n_dofs, n_dofs)
+        ``K`` (N/m) and ``M`` (kg) of the coupled model.
+    part_dofs : ndarray of int, shape (n_part,)
+        Model DOF of each of the part's DOFs.
+    part_mass : scipy.sparse matrix, shape (n_part, n_part)
+        The part's mass, kg.
+    reference : ndarray, shape (n_ref, n_part)
+        Mode shapes of the part alone.
+    reference_frequency : ndarray, shape (n_ref,)
+        Their frequencies, Hz.
+
+    Returns
+    -------
+    shapes : ndarray, shape (n_ref, n_dofs)
+        The matching coupled modes, mass-normalised (m kg^-1/2).
+    frequency : ndarray, shape (n_ref,)
+        Hz.
+    mac : ndarray, shape (n_ref,)
+        Their MAC with the reference modes.
+    share : ndarray, shape (n_ref,)
+        Share of their kinetic energy in the part.
+
+    Raises
+    ------
+    ValueError
+        Where no coupled mode up to the reach has a MAC of :data:`MAC_SHARE` with a
+        reference mode, or two reference modes match the same coupled mode.
+    """
+    k, m = sp.csr_matrix(stiffness), sp.csr_matrix(mass)
+    n, n_ref = k.shape[0], reference.shape[0]
+    reach = FREQUENCY_REACH * 2.0 * np.pi * float(np.max(reference_frequency))
+    n_modes = min(n - 3, 4 * n_ref)
+    while True:
+        eigenvalues, vectors = _lowest_modes(k, m, n_modes, ritz_margin=0)
+        if eigenvalues[-1] > reach**2 or 2 * n_modes > n - 3:
+            break
+        n_modes *= 2
+    part = vectors[part_dofs]                               # (n_part, n_modes)
+    m_part = part_mass @ part
+    share = np.einsum("jk,jk->k", part, m_part)             # of phi^T M phi = 1
+    projection = reference @ m_part                         # (n_ref, n_modes)
+    norm = np.einsum("rj,rj->r", reference, (part_mass @ reference.T).T)
+    in_part = share >= GIRDER_SHARE
+    mac = np.zeros_like(projection)
+    mac[:, in_part] = projection[:, in_part]**2 / (norm[:, None] * share[None, in_part])
+    best = np.argmax(mac, axis=1)
+    best_mac = mac[np.arange(n_ref), best]
+    if best_mac.min() < MAC_SHARE or np.unique(best).size < n_ref:
+        frequency = np.sqrt(np.maximum(eigenvalues, 0.0)) / (2.0 * np.pi)
+        raise ValueError(f"the reference modes ({np.round(reference_frequency, 3)} Hz "
+                         f"alone) are not each one mode of the coupled model: best MAC "
+                         f"{np.round(best_mac, 3)} with its modes at "
+                         f"{np.round(frequency[best], 3)} Hz")
+    frequency = np.sqrt(np.maximum(eigenvalues[best], 0.0)) / (2.0 * np.pi)
+    return vectors[:, best].T, frequency, best_mac, share[best]
+
+
+def deck_rayleigh(stiffness: sp.spmatrix, mass: sp.spmatrix, deck_dofs: np.ndarray,
+                  deck_stiffness: sp.spmatrix, deck_mass: sp.spmatrix, reference: np.ndarray,
+                  reference_frequency: np.ndarray, damping_ratio: float
+                  ) -> tuple[float, float]:
+    """Rayleigh coefficients of the 3D deck that give the coupled model's modes matching
+    the deck's reference modes the damping ratio.
+
+    The 3D deck (:mod:`ttbpdem.bridge3d`: girders, bearings, piers) is damped by
+    ``alpha M_d + beta K_d``; its reference modes are modes of the deck alone
+    (``bridge.spatial.rayleigh_modes``, Table 1's numbering), whose track-bridge
+    counterparts carry the track's mass (3.6 % of the first vertical bending mode's kinetic
+    energy on the default slab track). The coupled modes matching them
+    (:func:`matched_modes`) get exactly ``damping_ratio`` from the deck's Rayleigh
+    damping (:func:`reference_rayleigh`), the track's dampers and the bearings' and
+    foundations' discrete dampers add their share on top; fitted to the deck alone, the
+    default 3D bridge's first vertical mode had 4.91 % of 5 % in the coupled model. The
+    girders' counterpart is :func:`coupled_rayleigh`.
+
+    Parameters
+    ----------
+    stiffness, mass : scipy.sparse matrix, shape (n_dofs, n_dofs)
+        ``K`` (N/m) and ``M`` (kg) of the track-bridge model.
+    deck_dofs : ndarray of int, shape (n_deck,)
+        Model DOF of each of the deck's DOFs.
+    deck_stiffness, deck_mass : scipy.sparse matrix, shape (n_deck, n_deck)
+        The deck's own, N/m and kg (its Rayleigh damping's ``K_d`` and ``M_d``).
+    reference : ndarray, shape (2, n_deck)
+        The reference modes of the deck alone.
+    reference_frequency : ndarray, shape (2,)
+        Their frequencies, Hz.
+    damping_ratio : float
+        In [0, 1).
+
+    Returns
+    -------
+    alpha, beta : float
+        s-1 and s, of ``C_d = alpha M_d + beta K_d``.
+
+    Raises
+    ------
+    ValueError
+        Where a reference mode has no counterpart in the coupled model
+        (:func:`matched_modes`).
+    """
+    shapes, frequency, _, _ = matched_modes(stiffness, mass, deck_dofs, deck_mass,
+                                            reference, reference_frequency)
+    return reference_rayleigh(shapes, frequency, np.asarray(deck_dofs)[None, :],
+                              deck_stiffness, deck_mass, damping_ratio)
 
 
 def modes_dataset(modes: Modes, shapes: bool = True) -> xr.Dataset:

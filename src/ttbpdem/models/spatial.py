@@ -1192,7 +1192,10 @@ def build_model(config: Mapping[str, Any], contact_table: xr.Dataset | None = No
         midspan = bridge_dofs[deck.midspan_dofs]
         k_mat = k_mat + _placed(deck.stiffness, bridge_dofs, n)
         m_mat = m_mat + _placed(deck.mass, bridge_dofs, n)
-        c_mat = c_asm.matrix(n) + _placed(deck.damping, bridge_dofs, n)
+        # the deck's Rayleigh coefficients from the coupled modes that match its
+        # reference modes alone (bridge.spatial.rayleigh_modes), which carry the track
+        alpha, beta = deck.coupled_rayleigh(k_mat, m_mat, bridge_dofs)
+        c_mat = c_asm.matrix(n) + _placed(deck.rayleigh_damping(alpha, beta), bridge_dofs, n)
     dt = sim["dt"]
     effective = envelope_factor(k_mat + (4.0 / dt**2) * m_mat + (2.0 / dt) * c_mat)
     static = envelope_factor(k_mat)
