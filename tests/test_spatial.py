@@ -7,13 +7,15 @@ and Garg V.K., Dukkipati R.V. (1984), Dynamics of Railway Vehicle Systems, ch. 6
 Elastic Foundation (the Winkler beam).
 """
 
+import dataclasses
+
 import numpy as np
 import pytest
 
 from ttbpdem import stability, stages
 from ttbpdem.config import load_config
 from ttbpdem.contact.table import contact_table, equivalent_conicity
-from ttbpdem.models import SimulationDiverged, planar, spatial
+from ttbpdem.models import SimulationDiverged, active_rows, planar, spatial
 
 ONE_CAR = {"train": {"composition": ["tractor"]}, "bridge": {"n_spans": 1},
            "track": {"margin": 10.0}, "simulation": {"start_before_bridge": 10.0},
@@ -330,3 +332,44 @@ def test_spatial_batch_holds_every_response_and_names_a_derailed_sample(table):
     with pytest.raises(SampleFailure, match=r"1 of 2 samples failed:\n  point 1: "
                                             r"SimulationDiverged: vehicle 1"):
         stages.simulate_batch(cfg, bad, 0, 1, table)
+
+
+def test_active_rows_hold_the_track_ahead_and_take_the_bridge_whole():
+    # DOFs at 1 m spacing from -100 to 200 m, a 50 m bridge at [0, 50]
+    position = np.repeat(np.arange(-100.0, 201.0), 3)
+    front = np.array([-90.0, -40.0, -30.5, -30.0, 10.0, 30.0, 150.0, 180.0])
+    end = active_rows(position, front, 50.0, ahead=30.0)
+    reach = [-60.0, -10.0, -0.5, 80.0, 80.0, 80.0, 180.0, 210.0]
+    np.testing.assert_array_equal(end, [np.count_nonzero(position <= r) for r in reach])
+    assert end[-1] == position.size
+
+
+def test_holding_the_track_ahead_at_rest_changes_no_response(table):
+    # a 60 m approach (the track ahead is held until the train is 45 m from the bridge,
+    # the bridge enters whole, the track beyond it later), vertical and lateral
+    # irregularity, a tight contact tolerance: against the whole track solved in every
+    # step, each response within 3e-8 of its peak (measured: 6e-9, the car-body vertical
+    # acceleration, the round-off of its second difference; 3e-10 the wheel unloading
+    # ratio, which moves most at 30 m: 1e-5); holding all but 5 m ahead changes them by
+    # more than 1e-4 (measured 7e-3)
+    cfg = config(simulation={"start_before_bridge": 60.0, "contact_tolerance": 1e-11})
+    model = spatial.build_model(cfg, table)
+    assert model.active_end[0] < 0.5 * model.n_dofs
+    x = np.linspace(-200.0, 200.0, 8001)
+    wave = 2e-3 * np.sin(2 * np.pi * x / 17.0)
+    rails = {"vertical_left": wave, "vertical_right": 0.5 * wave, "lateral_left": wave,
+             "lateral_right": wave}
+    whole = dataclasses.replace(model, active_end=np.full_like(model.active_end,
+                                                               model.n_dofs))
+    front = model.wheelset_positions(np.arange(model.n_steps + 1) * model.dt)[:, 0]
+    short = dataclasses.replace(model, active_end=active_rows(
+        model.dof_position, front, cfg["bridge"]["span_length"], ahead=5.0))
+    reference = spatial.simulate(whole, x, rails)
+
+    def change(case):
+        out = spatial.simulate(case, x, rails)
+        return max(np.max(np.abs(out[name] - reference[name]))
+                   / np.max(np.abs(reference[name])) for name in spatial.RESPONSES)
+
+    assert change(model) < 3e-8
+    assert change(short) > 1e-4

@@ -54,10 +54,15 @@ kernel = numba.njit(cache=True, error_model="numpy")
 
 @kernel
 def forward_solve(first: np.ndarray, lo_ptr: np.ndarray, lo_val: np.ndarray,
-                   inv_diag: np.ndarray, b: np.ndarray, start: int) -> None:
-    """Solve ``L y = b`` in place, rows ``start`` on; ``b[:start]`` must be zero (so is
-    ``y[:start]``, and skipping those rows changes no bit of the result)."""
-    for i in range(start, first.size):
+                   inv_diag: np.ndarray, b: np.ndarray, start: int, end: int) -> None:
+    """Solve ``L y = b`` in place for rows ``start`` to ``end - 1``; ``b[:start]`` must be
+    zero (so is ``y[:start]``, and skipping those rows changes no bit of the result).
+
+    With ``end < n`` this is the forward substitution of the leading ``end x end`` block,
+    whose Cholesky factor is the leading block of ``L``: the system with the DOFs from
+    ``end`` on held at zero.
+    """
+    for i in range(start, end):
         s = b[i]
         p0 = lo_ptr[i] - first[i]
         for k in range(first[i], i):
@@ -89,7 +94,7 @@ def envelope_solve(first: np.ndarray, lo_ptr: np.ndarray, lo_val: np.ndarray,
                     up_ptr: np.ndarray, up_val: np.ndarray, inv_diag: np.ndarray,
                     b: np.ndarray) -> None:
     """Solve ``L L^T x = b`` in place for a factor from :func:`envelope_factor`."""
-    forward_solve(first, lo_ptr, lo_val, inv_diag, b, 0)
+    forward_solve(first, lo_ptr, lo_val, inv_diag, b, 0, b.size)
     backward_solve(up_ptr, up_val, inv_diag, b, 0, b.size)
 
 
@@ -126,13 +131,15 @@ def newmark_operands(x: np.ndarray, xd: np.ndarray, xa: np.ndarray, dt: float,
 
 @kernel
 def newmark_rhs(indptr: np.ndarray, indices: np.ndarray, m_val: np.ndarray,
-                 c_val: np.ndarray, vm: np.ndarray, vc: np.ndarray, out: np.ndarray) -> None:
-    """``out = M vm + C vc`` in one pass over the union sparsity pattern of M and C.
+                 c_val: np.ndarray, vm: np.ndarray, vc: np.ndarray, out: np.ndarray,
+                 end: int) -> None:
+    """``out[:end] = (M vm + C vc)[:end]`` in one pass over the union sparsity pattern of
+    M and C (``out[end:]`` untouched).
 
     ``m_val`` and ``c_val`` hold zeros where only the other matrix has an entry; the two
     sums are kept apart, so the result is bitwise that of two separate products.
     """
-    for i in range(indptr.size - 1):
+    for i in range(end):
         sm = 0.0
         sc = 0.0
         for p in range(indptr[i], indptr[i + 1]):

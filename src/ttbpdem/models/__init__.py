@@ -45,7 +45,8 @@ from .. import layout
 
 __all__ = ["MODEL_NAMES", "INDEX_DIMS", "Response", "RunModel", "SimulationDiverged",
            "model_module", "responses", "all_response_variables", "collect", "build",
-           "uniform_grid", "front_positions", "simulation_settings", "DT_MAX"]
+           "uniform_grid", "front_positions", "simulation_settings", "active_rows",
+           "DT_MAX", "REST_AHEAD"]
 
 #: Names of the models (modules of this package), the allowed ``simulation.model``.
 MODEL_NAMES: tuple[str, ...] = ("planar", "spatial")
@@ -57,6 +58,19 @@ INDEX_DIMS: tuple[str, ...] = ("span", "vehicle", "wheelset", "side")
 #: wheel/rail force and deck acceleration on rough track are up to 3.9 % and 7 % off the
 #: converged ones (the schema's description gives the convergence study).
 DT_MAX = 1.0e-3
+
+
+#: Distance ahead of the leading wheelset beyond which the track is held at rest, m
+#: (:func:`active_rows`). The rail's static deflection bowl on its supports decays as
+#: ``exp(-x / L)`` with ``L = (4 EI / k)^(1/4)``, about 1 m on the default slab track,
+#: and at train speeds far below the track's critical speed little propagates ahead of
+#: it. Measured against the whole track solved in every step (contact tolerance
+#: 1e-11), the largest change of a response, of its peak (the wheel unloading ratio;
+#: the wheel forces an order less, the deck's three): on ``config/spatial-ci.yaml``
+#: 3e-4 at 10 m, 2e-6 at 20 m, 5e-7 at 30 m, 5e-8 at 45 m; one tractor on 2 mm waves
+#: of lateral and vertical irregularity, 60 m before the bridge, 1e-5 at 30 m and 3e-10
+#: at 45 m (``tests/test_spatial.py``).
+REST_AHEAD = 45.0
 
 
 class SimulationDiverged(RuntimeError):
@@ -219,3 +233,37 @@ def collect(checks: Iterable[Callable[[], object]]) -> list[str]:
         except ValueError as err:
             problems.append(f"config: {err}")
     return problems
+
+
+def active_rows(dof_position: np.ndarray, front: np.ndarray, bridge_length: float,
+                ahead: float = REST_AHEAD) -> np.ndarray:
+    """Number of leading DOFs a step solves for: those the train can have set moving.
+
+    The structure's DOFs are numbered by track position, so the DOFs ahead of the
+    train, still at rest, are the trailing ones; holding them at zero leaves the
+    leading block of the system, whose Cholesky factor is the leading block of the
+    whole one (:func:`ttbpdem.linalg.forward_solve`): the step's solves stop at its
+    end. A row enters when the leading wheelset comes within ``ahead`` of its position;
+    the bridge enters as a whole (a girder deflects along its span under a load on it),
+    when the leading wheelset comes within ``ahead`` of its start.
+
+    Parameters
+    ----------
+    dof_position : ndarray, shape (n_dofs,)
+        Track position of each DOF, m, non-decreasing.
+    front : ndarray, shape (n_steps + 1,)
+        Position of the leading wheelset in each step, m, non-decreasing.
+    bridge_length : float
+        The bridge spans ``[0, bridge_length]``, m.
+    ahead : float
+        m.
+
+    Returns
+    -------
+    ndarray of int64, shape (n_steps + 1,)
+        Non-decreasing, at most ``n_dofs``.
+    """
+    reach = np.asarray(front, dtype=float) + ahead
+    reach = np.where(reach >= 0.0, np.maximum(reach, bridge_length + ahead), reach)
+    end = np.searchsorted(np.asarray(dof_position, dtype=float), reach, side="right")
+    return np.maximum.accumulate(end).astype(np.int64)

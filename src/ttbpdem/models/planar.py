@@ -622,7 +622,7 @@ def _time_loop(n_steps, every, dt, speed, x_start, offsets,
                 for a in range(4):
                     lo = min(lo, element_dofs[elem[k], a])
             # structure and vehicles with the previous step's contact forces
-            newmark_rhs(nm_ptr, nm_idx, nm_m, nm_c, tmp1, tmp2, rhs)
+            newmark_rhs(nm_ptr, nm_idx, nm_m, nm_c, tmp1, tmp2, rhs, n)
             for k in range(n_ws):
                 s = force[k, 0] + force[k, 1]
                 for a in range(4):
@@ -681,7 +681,7 @@ def _time_loop(n_steps, every, dt, speed, x_start, offsets,
                 for k in range(n_ws):
                     for a in range(4):
                         corr[element_dofs[elem[k], a]] += d_s[k] * shape[k, a]
-                forward_solve(e_first, e_lo_ptr, e_lo_val, e_inv_diag, corr, lo)
+                forward_solve(e_first, e_lo_ptr, e_lo_val, e_inv_diag, corr, lo, n)
                 backward_solve(e_up_ptr, e_up_val, e_inv_diag, corr, lo, n)
                 for i in range(lo, n):
                     u_new[i] += corr[i]

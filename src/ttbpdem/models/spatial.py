@@ -130,6 +130,7 @@ from ttbpdem.models import (
     Response,
     RunModel,
     SimulationDiverged,
+    active_rows,
     collect,
     simulation_settings,
     uniform_grid,
@@ -252,6 +253,8 @@ class Model(RunModel):
     friction: float                # <= 0: linear Kalker, else the saturation's mu
     lateral_ramp: float            # m over which lateral irregularities fade in
     n_dofs: int
+    dof_position: np.ndarray       # (n_dofs,) track position of each DOF, m
+    active_end: np.ndarray         # (n_steps + 1,) leading DOFs solved for in each step
 
     @property
     def n_spans(self) -> int:
@@ -722,7 +725,7 @@ def _gather(u: np.ndarray, dofs: np.ndarray, h: np.ndarray, xi: float, out: np.n
 # --------------------------------------------------------------------------------------
 
 @numba.njit(cache=True, error_model="numpy")
-def _time_loop(n_steps, every, dt, speed, x_start, offsets,
+def _time_loop(n_steps, every, dt, speed, x_start, offsets, active_end,
                nm_ptr, nm_idx, nm_m, nm_c,
                e_first, e_lo_ptr, e_lo_val, e_up_ptr, e_up_val, e_inv_diag,
                rail_x0, rail_le, rail_dofs, rail_comp, midspan,
@@ -738,7 +741,9 @@ def _time_loop(n_steps, every, dt, speed, x_start, offsets,
 
     ``f_app`` (n_wheelsets, 4, 4) holds the contact forces ``(N, F_xi, F_eta, M_zeta)``
     of every contact point (left and right tread, then left and right flange where the
-    flange) at the start; ``tab`` the table of :func:`table_arrays`.
+    flange) at the start; ``tab`` the table of :func:`table_arrays`. In step ``s`` the
+    structure's DOFs from ``active_end[s]`` on (non-decreasing) are held at rest: they
+    must be zero in ``u``, and are solved for from the step they enter the range on.
     """
     n = u.size
     n_veh, nv = z.shape
@@ -790,6 +795,7 @@ def _time_loop(n_steps, every, dt, speed, x_start, offsets,
     n_out = 0
     for step in range(n_steps + 1):
         t = step * dt
+        end = active_end[step]
         for k in range(n_ws):
             x = x_start + speed * t - offsets[k]
             e, xk = locate(x, rail_x0, rail_le, n_el)
@@ -808,13 +814,14 @@ def _time_loop(n_steps, every, dt, speed, x_start, offsets,
                     lo = min(lo, rail_dofs[side, elem[k], a])
         if step > 0:
             # structure and vehicles with the previous step's contact forces
-            newmark_rhs(nm_ptr, nm_idx, nm_m, nm_c, tmp1, tmp2, rhs)
+            newmark_rhs(nm_ptr, nm_idx, nm_m, nm_c, tmp1, tmp2, rhs, end)
             for k in range(n_ws):
                 for p in range(n_p):
                     _spread(pr[k, p], h[k], xi[k], spread)
                     for a in range(10):
                         rhs[rail_dofs[p % 2, elem[k], a]] += spread[a]
-            envelope_solve(e_first, e_lo_ptr, e_lo_val, e_up_ptr, e_up_val, e_inv_diag, rhs)
+            forward_solve(e_first, e_lo_ptr, e_lo_val, e_inv_diag, rhs, 0, end)
+            backward_solve(e_up_ptr, e_up_val, e_inv_diag, rhs, 0, end)
             u_new[:] = rhs
             for iv in range(n_veh):
                 for i in range(nv):
@@ -954,9 +961,9 @@ def _time_loop(n_steps, every, dt, speed, x_start, offsets,
                     _spread(f_state, h[k], xi[k], spread)
                     for a in range(10):
                         corr[rail_dofs[p % 2, elem[k], a]] += spread[a]
-            forward_solve(e_first, e_lo_ptr, e_lo_val, e_inv_diag, corr, lo)
-            backward_solve(e_up_ptr, e_up_val, e_inv_diag, corr, lo, n)
-            for i in range(lo, n):
+            forward_solve(e_first, e_lo_ptr, e_lo_val, e_inv_diag, corr, lo, end)
+            backward_solve(e_up_ptr, e_up_val, e_inv_diag, corr, lo, end)
+            for i in range(lo, end):
                 u_new[i] += corr[i]
                 corr_sum[i] += corr[i]
                 corr[i] = 0.0
@@ -987,8 +994,8 @@ def _time_loop(n_steps, every, dt, speed, x_start, offsets,
                               dw[0], dr[0])
         iterations[step] = it
         if step > 0:
-            total = newmark_advance(u_new, u, ud, ua, dt)
-            newmark_operands(u, ud, ua, dt, tmp1, tmp2)
+            total = newmark_advance(u_new[:end], u[:end], ud[:end], ua[:end], dt)
+            newmark_operands(u[:end], ud[:end], ua[:end], dt, tmp1[:end], tmp2[:end])
             total += newmark_advance(z_new.reshape(-1), z.reshape(-1), zd.reshape(-1),
                                      za.reshape(-1), dt)
             if not np.isfinite(total):
@@ -1110,6 +1117,8 @@ def build_model(config: Mapping[str, Any], contact_table: xr.Dataset | None = No
     n = key_x_all.size
     rank = np.empty(n, dtype=np.int64)
     rank[np.lexsort((key_kind_all, key_x_all))] = np.arange(n)
+    dof_position = np.empty(n)
+    dof_position[rank] = key_x_all
     n_rail = 5 * rail_x.size
     node_dofs = rank[:2 * n_rail].reshape(2, rail_x.size, 5)
     layer_dofs = np.split(rank[2 * n_rail:2 * n_rail + n_kinds.sum()], np.cumsum(n_kinds)[:-1])
@@ -1210,8 +1219,11 @@ def build_model(config: Mapping[str, Any], contact_table: xr.Dataset | None = No
                                tab[0, _R, :, 0]))
     saturation = config["contact"]["saturation"]
     contact = config["contact"]
+    n_steps = int(np.ceil(layout.duration(config) / dt - 1e-9))
+    front = (-float(config["simulation"]["start_before_bridge"])
+             + layout.speed(config) * dt * np.arange(n_steps + 1))
     return Model(
-        dt=dt, n_steps=int(np.ceil(layout.duration(config) / dt - 1e-9)),
+        dt=dt, n_steps=n_steps,
         output_every=sim["every"], speed=layout.speed(config),
         x_start=-float(config["simulation"]["start_before_bridge"]),
         offsets=layout.axle_offsets(config).ravel(), n_vehicles=len(vehicles),
@@ -1232,7 +1244,9 @@ def build_model(config: Mapping[str, Any], contact_table: xr.Dataset | None = No
         shear_modulus=shear_modulus(float(contact["young_modulus"]),
                                     float(contact["poisson_ratio"])),
         friction=float(saturation["friction"]) if saturation["enabled"] else 0.0,
-        lateral_ramp=float(config["simulation"]["lateral_ramp"]), n_dofs=n)
+        lateral_ramp=float(config["simulation"]["lateral_ramp"]), n_dofs=n,
+        dof_position=dof_position,
+        active_end=active_rows(dof_position, front, layout.bridge_length(config)))
 
 
 # --------------------------------------------------------------------------------------
@@ -1478,9 +1492,10 @@ def run(model: Model, x: np.ndarray | None, rails: Mapping[str, np.ndarray] | No
     lifted = np.zeros((n_veh, 4, 2), dtype=np.int64)
     failure = np.zeros(2)     # contact angle (rad) and normal force (N) where it failed
     static_wheel = model.static_loads / 2.0
+    u[model.active_end[0]:] = 0.0      # at rest ahead of the train (see active_rows)
     status, step, wheel_index = _time_loop(
         model.n_steps, model.output_every, model.dt, model.speed, model.x_start,
-        model.offsets, *model.newmark, *model.effective, model.rail_x0,
+        model.offsets, model.active_end, *model.newmark, *model.effective, model.rail_x0,
         model.rail_element_length, model.rail_dofs, model.rail_compliance, model.midspan_dofs,
         model.vehicle_mass, model.vehicle_damping, model.vehicle_effective_inverse,
         model.vehicle_gravity, model.wheelset_dofs, model.nominal_radius, model.table,
