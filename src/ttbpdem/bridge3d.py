@@ -50,11 +50,10 @@ from typing import Any
 
 import numpy as np
 import scipy.sparse as sp
-from scipy.sparse.linalg import eigsh
 
 from ttbpdem.bridge import rayleigh_coefficients
 from ttbpdem.linalg import Assembler
-from ttbpdem.modes import RITZ_MARGIN, SHIFT_HZ, TOLERANCE, deck_rayleigh
+from ttbpdem.modes import RITZ_MARGIN, deck_rayleigh, lowest_modes
 from ttbpdem.track import (
     beam_element_matrices,
     hermite_shape,
@@ -569,20 +568,12 @@ def spatial_bridge(bridge: Mapping[str, Any], track_mass_per_length: float = 0.0
 
 def _eigen(stiffness: sp.csr_matrix, mass: sp.csr_matrix, n_modes: int
            ) -> tuple[np.ndarray, np.ndarray]:
-    """Lowest ``n_modes`` frequencies (Hz) and mass-normalised shapes (columns) by
-    shift-invert Lanczos with a seeded start vector, as
-    :func:`ttbpdem.modes.track_bridge_modes`."""
+    """Lowest ``n_modes`` frequencies (Hz) and mass-normalised shapes (columns), by
+    :func:`ttbpdem.modes.lowest_modes`."""
     n = stiffness.shape[0]
     if not 1 <= n_modes < n - 1:
         raise ValueError(f"n_modes must lie in [1, {n - 2}], got {n_modes}")
-    n_ritz = min(n - 2, max(2 * n_modes, n_modes + RITZ_MARGIN))
-    values, vectors = eigsh(stiffness.tocsc(), k=n_ritz, M=mass.tocsc(),
-                            sigma=-(2.0 * np.pi * SHIFT_HZ) ** 2, which="LM",
-                            ncv=min(n - 1, 2 * n_ritz + 1), tol=TOLERANCE,
-                            v0=np.random.default_rng(0).standard_normal(n))  # reproducible
-    order = np.argsort(values)[:n_modes]
-    values, vectors = values[order], vectors[:, order]
-    vectors /= np.sqrt(np.einsum("ik,ik->k", vectors, mass @ vectors))
+    values, vectors = lowest_modes(stiffness.tocsc(), mass.tocsc(), n_modes, RITZ_MARGIN)
     return np.sqrt(np.maximum(values, 0.0)) / (2.0 * np.pi), vectors
 
 

@@ -49,7 +49,7 @@ from .bridge import rayleigh_coefficients
 
 __all__ = ["Modes", "track_bridge_modes", "model_modes", "config_modes", "modes_dataset",
            "bridge_modes", "coupled_rayleigh", "deck_rayleigh", "matched_modes",
-           "reference_rayleigh", "VehicleModes", "vehicle_modes", "SHIFT_HZ"]
+           "reference_rayleigh", "lowest_modes", "VehicleModes", "vehicle_modes", "SHIFT_HZ"]
 
 #: Shift of the spectral transformation, Hz, as ``sigma = -(2 pi SHIFT_HZ)^2``: below
 #: every mode, so ``K - sigma M`` is positive definite even with a rigid-body mode.
@@ -140,8 +140,8 @@ def _describe(energy: np.ndarray, midspan: np.ndarray, order: int) -> str:
     return f"spans {names} vertical bending {order}" + (f" ({phases})" if order % 2 else "")
 
 
-def _lowest_modes(k: sp.csr_matrix, m: sp.csr_matrix, n_modes: int, ritz_margin: int
-                  ) -> tuple[np.ndarray, np.ndarray]:
+def lowest_modes(k: sp.spmatrix, m: sp.spmatrix, n_modes: int, ritz_margin: int
+                 ) -> tuple[np.ndarray, np.ndarray]:
     """Eigenvalues (rad2/s2, ascending) and mass-normalised shapes (columns) of the
     ``n_modes`` lowest modes of ``K phi = omega^2 M phi``, shift-invert Lanczos on
     ``n_modes`` and ``ritz_margin`` more Ritz pairs (:func:`track_bridge_modes`)."""
@@ -186,7 +186,7 @@ def track_bridge_modes(stiffness: Sequence[np.ndarray], mass: Sequence[np.ndarra
     if not 1 <= n_modes < n:
         raise ValueError(f"n_modes must lie in [1, {n - 1}], got {n_modes}")
     k, m = _matrix(stiffness, n), _matrix(mass, n)
-    eigenvalues, vectors = _lowest_modes(k, m, n_modes, ritz_margin)
+    eigenvalues, vectors = lowest_modes(k, m, n_modes, ritz_margin)
     vectors *= np.where(vectors[midspan_dofs].sum(axis=0) < 0, -1.0, 1.0)  # deck down
     kinetic = vectors * (m @ vectors)
     girders = _girders(m, np.asarray(midspan_dofs))
@@ -402,7 +402,7 @@ def matched_modes(stiffness: sp.spmatrix, mass: sp.spmatrix, part_dofs: np.ndarr
     reach = FREQUENCY_REACH * 2.0 * np.pi * float(np.max(reference_frequency))
     n_modes = min(n - 3, 4 * n_ref)
     while True:
-        eigenvalues, vectors = _lowest_modes(k, m, n_modes, ritz_margin=0)
+        eigenvalues, vectors = lowest_modes(k, m, n_modes, ritz_margin=0)
         if eigenvalues[-1] > reach**2 or 2 * n_modes > n - 3:
             break
         n_modes *= 2
