@@ -3,14 +3,17 @@ twist of the eccentric deck, and consistency with the vertical girders."""
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
-from ttbpdem.bridge3d import deck_attachment, spatial_bridge
+from ttbpdem.bridge3d import bridge_modes, deck_attachment, spatial_bridge
 from ttbpdem.config import load_config
 from ttbpdem.contact.table import contact_table
 from ttbpdem.linalg import envelope_solve
 from ttbpdem.models import spatial
+from ttbpdem.modes import model_modes
 from ttbpdem.track import bridge_track_mass
 
 BASE = {
@@ -100,3 +103,34 @@ def test_centred_track_on_rigid_supports_gives_the_girders_responses(table):
         assert np.max(np.abs(deck[name] - plain[name])) < 0.03 * peak, name
     assert np.max(np.abs(deck["wheelset_lateral_displacement"])) < 1e-9 * np.max(
         np.abs(deck["bridge_midspan_deflection"]))
+
+
+def test_coupled_modes_are_named_as_the_bridges_own(table):
+    # the spatial model of config/spatial.yaml (three 3D spans on piers): its 8 lowest
+    # modes are the bridge's 8 lowest, named by the bridge's own naming from the deck
+    # part of their shapes (before: "track", the girders taken from the mass graph,
+    # which on the 3D deck holds the vertical DOFs only), each carrying > 90 % of its
+    # kinetic energy in the girders. Paired in order of name, the track's mass lowers
+    # the vertical modes (measured 1.8 %: the rails and slabs moving with the deck add
+    # 3.7 % to its mass), the lateral ones rise by < 1 % (measured +0.02 to +0.8 %: the
+    # rails' lateral bending and fasteners stiffen the deck), and it leaves the longitudinal
+    # mode alone (the rails have no axial DOF: measured 2e-14)
+    root = Path(__file__).resolve().parents[1]
+    config = load_config(root / "config/config.yaml", root / "config/spatial.yaml")
+    model = spatial.build_model(config, table)
+    coupled = model_modes(model, 8)
+    alone = bridge_modes(model.deck, 8)
+    assert coupled.description[0] == "pier/beam longitudinal"
+    assert sorted(coupled.description) == sorted(alone.description)
+    assert np.all(coupled.energy[:, :-1].sum(axis=1) > 0.9)
+    for name in set(alone.description):
+        f_coupled = coupled.frequency[np.array(coupled.description) == name]
+        f_alone = alone.frequency[np.array(alone.description) == name]
+        ratio = f_coupled / f_alone
+        if "vertical" in name:
+            np.testing.assert_array_less(ratio, 0.99)
+            np.testing.assert_array_less(0.97, ratio)
+        elif "lateral" in name:
+            np.testing.assert_allclose(ratio, 1.0, atol=0.01)
+        else:
+            np.testing.assert_allclose(ratio, 1.0, rtol=1e-9)

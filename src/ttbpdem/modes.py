@@ -34,6 +34,7 @@ Chopra A.K. (2012), Dynamics of Structures, 4th ed., Prentice Hall, Sec. 11.4.1
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -162,7 +163,8 @@ def lowest_modes(k: sp.spmatrix, m: sp.spmatrix, n_modes: int, ritz_margin: int
 
 def track_bridge_modes(stiffness: Sequence[np.ndarray], mass: Sequence[np.ndarray],
                        midspan_dofs: np.ndarray, n_modes: int,
-                       ritz_margin: int = RITZ_MARGIN) -> Modes:
+                       ritz_margin: int = RITZ_MARGIN,
+                       girders: Sequence[np.ndarray] | None = None) -> Modes:
     """The ``n_modes`` lowest modes of ``K phi = omega^2 M phi``.
 
     Parameters
@@ -177,6 +179,9 @@ def track_bridge_modes(stiffness: Sequence[np.ndarray], mass: Sequence[np.ndarra
         Ritz pairs beyond the wanted ones (at least as many again as wanted); the default
         converges a last wanted mode inside the track's cluster, the lowest bridge modes
         need none.
+    girders : sequence of ndarray of int, optional
+        The DOFs of each span's girder; by default the connected component of the mass
+        matrix's graph that holds the span's mid-span DOF (a beam with consistent mass).
 
     Returns
     -------
@@ -189,7 +194,8 @@ def track_bridge_modes(stiffness: Sequence[np.ndarray], mass: Sequence[np.ndarra
     eigenvalues, vectors = lowest_modes(k, m, n_modes, ritz_margin)
     vectors *= np.where(vectors[midspan_dofs].sum(axis=0) < 0, -1.0, 1.0)  # deck down
     kinetic = vectors * (m @ vectors)
-    girders = _girders(m, np.asarray(midspan_dofs))
+    if girders is None:
+        girders = _girders(m, np.asarray(midspan_dofs))
     in_girders = np.array([kinetic[g].sum(axis=0) for g in girders])
     energy = np.vstack([in_girders, 1.0 - in_girders.sum(axis=0)]).T
     midspan = vectors[midspan_dofs].T
@@ -218,8 +224,26 @@ def model_modes(model: Any, n_modes: int) -> Modes:
     n_modes : int
     """
     indptr, indices, mass, _ = model.newmark
-    return track_bridge_modes(model.stiffness, (indptr, indices, mass), model.midspan_dofs,
-                              n_modes)
+    deck = getattr(model, "deck", None)
+    if deck is None:
+        return track_bridge_modes(model.stiffness, (indptr, indices, mass),
+                                  model.midspan_dofs, n_modes)
+    from .bridge3d import describe_mode
+
+    # the 3D bridge: each span's girder nodes with all six DOFs; a bridge mode (most of
+    # its kinetic energy in the bridge, piers included) is named as the bridge's own
+    # (pier/beam longitudinal, lateral, vertical, torsion, symmetric or asymmetric)
+    bridge = np.asarray(model.bridge_dofs)
+    girders = [bridge[(6 * nodes[:, None] + np.arange(6)).ravel()]
+               for nodes in deck.girder_nodes]
+    modes = track_bridge_modes(model.stiffness, (indptr, indices, mass),
+                               model.midspan_dofs, n_modes, girders=girders)
+    m = _matrix((indptr, indices, mass), model.n_dofs)
+    phi = modes.shape.T
+    in_bridge = np.einsum("ik,ik->k", phi[bridge], (m @ phi)[bridge])
+    names = tuple(describe_mode(deck, phi[bridge, i])[0] if in_bridge[i] >= GIRDER_SHARE
+                  else name for i, name in enumerate(modes.description))
+    return dataclasses.replace(modes, description=names)
 
 
 def bridge_modes(modes: Modes, orders: Sequence[int]) -> list[int]:

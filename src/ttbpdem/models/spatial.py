@@ -255,6 +255,7 @@ class Model(RunModel):
     n_dofs: int
     dof_position: np.ndarray       # (n_dofs,) track position of each DOF, m
     active_end: np.ndarray         # (n_steps + 1,) leading DOFs solved for in each step
+    deck: Any = None               # the 3D bridge (bridge3d.SpatialBridge), None: girders
 
     @property
     def n_spans(self) -> int:
@@ -1245,7 +1246,7 @@ def build_model(config: Mapping[str, Any], contact_table: xr.Dataset | None = No
                                     float(contact["poisson_ratio"])),
         friction=float(saturation["friction"]) if saturation["enabled"] else 0.0,
         lateral_ramp=float(config["simulation"]["lateral_ramp"]), n_dofs=n,
-        dof_position=dof_position,
+        dof_position=dof_position, deck=deck,
         active_end=active_rows(dof_position, front, layout.bridge_length(config)))
 
 
