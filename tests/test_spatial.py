@@ -15,6 +15,7 @@ import pytest
 from ttbpdem import stability, stages
 from ttbpdem.config import load_config
 from ttbpdem.contact.table import contact_table, equivalent_conicity
+from ttbpdem.linalg import envelope_solve
 from ttbpdem.models import SimulationDiverged, active_rows, planar, spatial
 
 ONE_CAR = {"train": {"composition": ["tractor"]}, "bridge": {"n_spans": 1},
@@ -373,3 +374,38 @@ def test_holding_the_track_ahead_at_rest_changes_no_response(table):
 
     assert change(model) < 3e-8
     assert change(short) > 1e-4
+
+
+def test_local_rail_update_is_the_exact_solve_within_its_reach(model):
+    # the contact iteration moves the rail under each wheel by the compliance blocks of
+    # the wheels within reach on both rails (Model.rail_compliance): for loads on the
+    # elements under a tractor's wheels, against the solve of the whole track (measured
+    # 2e-14 of the displacement: its bogies, 15 m apart, beyond the reach, move each
+    # other's rails by nothing measurable; 9e-3 with each wheel's own element alone)
+    reach = model.rail_compliance.shape[1] - 1
+    positions = model.wheelset_positions(0.3)
+    elem, _, _ = spatial._rail_points(model, positions)
+    loads = np.random.default_rng(3).standard_normal((positions.size, 2, 10))
+    f = np.zeros(model.n_dofs)
+    for k in range(positions.size):
+        for side in range(2):
+            np.add.at(f, model.rail_dofs[side, elem[k]], loads[k, side])
+    envelope_solve(*model.effective, f)
+    pair = [[spatial._pair_index(side, a) for a in range(10)] for side in range(2)]
+    for k in range(positions.size):
+        for side in range(2):
+            local = np.zeros(10)
+            for j in range(positions.size):
+                d = int(elem[j] - elem[k])
+                for other in range(2):
+                    if 0 <= d <= reach:
+                        block = model.rail_compliance[elem[k], d][np.ix_(pair[side],
+                                                                         pair[other])]
+                    elif -reach <= d < 0:
+                        block = model.rail_compliance[elem[j], -d][np.ix_(pair[other],
+                                                                          pair[side])].T
+                    else:
+                        continue
+                    local += block @ loads[j, other]
+            exact = f[model.rail_dofs[side, elem[k]]]
+            np.testing.assert_allclose(local, exact, rtol=0, atol=1e-10 * np.abs(exact).max())

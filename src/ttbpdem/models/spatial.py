@@ -219,6 +219,13 @@ _SIDE_SIGN = (1.0, -1.0)
 #: half the gauge plus this from the track centre.
 _HEAD_HALF_WIDTH = 0.036
 
+#: Distance along a rail within which the contact iteration's local update of the rail
+#: under a wheel takes in the other wheels' loads, m: the effective inverse between rail
+#: nodes on the default slab track falls to 2.8e-3 of its diagonal at 2.5 m (a bogie's
+#: wheelbase), 5e-5 at 5 m (the wheelsets of two cars' adjacent bogies) and less
+#: beyond; the forces are checked against an exact solve once they have converged.
+_LOCAL_REACH = 6.0
+
 #: Rail DOF offsets within a spatial rail node (:data:`ttbpdem.track.RAIL_NODE_DOFS`).
 _RY, _RZ, _RROLL = 0, 2, 4
 
@@ -234,7 +241,9 @@ class Model(RunModel):
     rail_x0: float
     rail_element_length: float
     rail_dofs: np.ndarray          # (2, n_rail_elements, 10) per side (left, right)
-    rail_compliance: np.ndarray    # (2, n_rail_elements, 10, 10) effective inverse blocks
+    rail_compliance: np.ndarray    # (n_rail_elements, reach + 1, 20, 20) blocks of the
+                                   # effective inverse between the two rails' elements e
+                                   # and e + d (:func:`_pair_index`)
     midspan_dofs: np.ndarray       # (n_spans,) girder vertical DOF at mid-span
     bridge_dofs: np.ndarray        # model DOF of each bridge DOF (3D deck: its DOF order)
     vehicle_mass: np.ndarray       # (n_vehicles, 38, 38)
@@ -696,6 +705,14 @@ def _spread(pr: np.ndarray, h: np.ndarray, xi: float, out: np.ndarray) -> None:
 
 
 @kernel
+def _pair_index(side: int, a: int) -> int:
+    """Index of DOF ``a`` of a rail element of rail ``side`` among the 20 DOFs of the two
+    rails' elements at one position (``Model.rail_compliance``): the left rail's first
+    node, the right rail's, then the second nodes."""
+    return 10 * (a // 5) + 5 * side + a % 5
+
+
+@kernel
 def _gather_slope(u: np.ndarray, dofs: np.ndarray, hd: np.ndarray, le: float,
                   out: np.ndarray) -> None:
     """Slopes along the track of the rail's height and roll at a point of an element
@@ -729,7 +746,7 @@ def _gather(u: np.ndarray, dofs: np.ndarray, h: np.ndarray, xi: float, out: np.n
 def _time_loop(n_steps, every, dt, speed, x_start, offsets, active_end,
                nm_ptr, nm_idx, nm_m, nm_c,
                e_first, e_lo_ptr, e_lo_val, e_up_ptr, e_up_val, e_inv_diag,
-               rail_x0, rail_le, rail_dofs, rail_comp, midspan,
+               rail_x0, rail_le, rail_dofs, rail_comp, reach, midspan,
                veh_m, veh_c, veh_inv, veh_g, ws_dofs, r0,
                tab, tab_y0, tab_dy, head, shear, friction,
                irr_x0, irr_dx, irr,
@@ -761,7 +778,6 @@ def _time_loop(n_steps, every, dt, speed, x_start, offsets, active_end,
     tmp1 = np.zeros(n)
     tmp2 = np.zeros(n)
     corr = np.zeros(n)
-    corr_sum = np.zeros(n)
     u_new = np.zeros(n)
     z_new = np.zeros_like(z)
     vrhs = np.zeros(nv)
@@ -792,6 +808,8 @@ def _time_loop(n_steps, every, dt, speed, x_start, offsets, active_end,
     work = np.zeros((4, m))
     f_new = np.zeros((n_ws, n_p, 4))
     r_prev = np.zeros((n_ws, n_p, 3))
+    loads = np.zeros((n_ws, 2, 10))
+    local = np.zeros((n_ws, 2, 10))
     newmark_operands(u, ud, ua, dt, tmp1, tmp2)
     n_out = 0
     for step in range(n_steps + 1):
@@ -821,9 +839,12 @@ def _time_loop(n_steps, every, dt, speed, x_start, offsets, active_end,
                     _spread(pr[k, p], h[k], xi[k], spread)
                     for a in range(10):
                         rhs[rail_dofs[p % 2, elem[k], a]] += spread[a]
+            # the forward substitution of every row; the back substitution of the rows
+            # under and ahead of the train (from lo) now, of those behind it once the
+            # contact forces have converged (the forward result stays there till then)
             forward_solve(e_first, e_lo_ptr, e_lo_val, e_inv_diag, rhs, 0, end)
-            backward_solve(e_up_ptr, e_up_val, e_inv_diag, rhs, 0, end)
             u_new[:] = rhs
+            backward_solve(e_up_ptr, e_up_val, e_inv_diag, u_new, lo, end)
             for iv in range(n_veh):
                 for i in range(nv):
                     s = veh_g[iv, i]
@@ -849,6 +870,7 @@ def _time_loop(n_steps, every, dt, speed, x_start, offsets, active_end,
         # wheelset Newton does not see, and plain updates alternate slowly
         it = 0
         omega = 1.0
+        pending = False
         while True:
             worst = 0.0
             worst_wheel = -1
@@ -879,8 +901,23 @@ def _time_loop(n_steps, every, dt, speed, x_start, offsets, active_end,
                                 worst_wheel = k * 2 + side
                             if step == 0:
                                 f_app[k, p, c] = f_state[c]
-            if step == 0 or worst <= force_tol:
+            if step == 0 or (worst <= force_tol and not pending):
                 break
+            if worst <= force_tol:
+                # converged on the local updates: the rows from lo on solved exactly for
+                # the increments of the rail loads in their place, and checked again
+                for k in range(n_ws):
+                    for side in range(2):
+                        for a in range(10):
+                            u_new[rail_dofs[side, elem[k], a]] -= local[k, side, a]
+                            local[k, side, a] = 0.0
+                forward_solve(e_first, e_lo_ptr, e_lo_val, e_inv_diag, corr, lo, end)
+                backward_solve(e_up_ptr, e_up_val, e_inv_diag, corr, lo, end)
+                for i in range(lo, end):
+                    u_new[i] += corr[i]
+                    corr[i] = 0.0
+                pending = False
+                continue
             if it == max_iter:
                 k, side = worst_wheel // 2, worst_wheel % 2
                 carrier = side
@@ -920,9 +957,11 @@ def _time_loop(n_steps, every, dt, speed, x_start, offsets, active_end,
                                 for j2 in range(3):
                                     c = 0.0
                                     for a in range(10):
+                                        ia = _pair_index(p1 % 2, a)
                                         for b in range(10):
                                             c += (spread2[p1, j1, a]
-                                                  * rail_comp[p1 % 2, elem[k], a, b]
+                                                  * rail_comp[elem[k], 0, ia,
+                                                              _pair_index(p1 % 2, b)]
                                                   * spread2[p2, j2, b])
                                     comp[k, 3 * p1 + j1, 3 * p2 + j2] += c
                 for p in range(n_p):
@@ -954,20 +993,45 @@ def _time_loop(n_steps, every, dt, speed, x_start, offsets, active_end,
                     _wheel_forces(st[k, p], p % 2, f_app[k, p], head, gw_new[k, p],
                                   pr_new[k, p], dw[0], dr[0])
             # apply the increments to the structure and the vehicles: from the forces
-            # applied so far (gw, pr) to the new ones along the current directions
+            # applied so far (gw, pr) to the new ones along the current directions. The
+            # rail under each wheel moves by the compliance blocks between its element
+            # and those of the wheels on its rail within reach (the rest, farther than
+            # the reach, move it less than 1e-5 of its own load: a local update); the
+            # increments are solved for exactly once the forces have converged on them
             for k in range(n_ws):
-                for p in range(n_p):
-                    for c in range(3):
-                        f_state[c] = pr_new[k, p, c] - pr[k, p, c]
-                    _spread(f_state, h[k], xi[k], spread)
+                for side in range(2):
                     for a in range(10):
-                        corr[rail_dofs[p % 2, elem[k], a]] += spread[a]
-            forward_solve(e_first, e_lo_ptr, e_lo_val, e_inv_diag, corr, lo, end)
-            backward_solve(e_up_ptr, e_up_val, e_inv_diag, corr, lo, end)
-            for i in range(lo, end):
-                u_new[i] += corr[i]
-                corr_sum[i] += corr[i]
-                corr[i] = 0.0
+                        loads[k, side, a] = 0.0
+                    for p in range(side, n_p, 2):
+                        for c in range(3):
+                            f_state[c] = pr_new[k, p, c] - pr[k, p, c]
+                        _spread(f_state, h[k], xi[k], spread)
+                        for a in range(10):
+                            loads[k, side, a] += spread[a]
+                            corr[rail_dofs[side, elem[k], a]] += spread[a]
+            for k in range(n_ws):
+                for side in range(2):
+                    for a in range(10):
+                        spread[a] = 0.0
+                    for j in range(n_ws):
+                        d = elem[j] - elem[k]
+                        if d > reach or d < -reach:
+                            continue
+                        for a in range(10):
+                            ia = _pair_index(side, a)
+                            s = 0.0
+                            for other in range(2):
+                                for b in range(10):
+                                    ib = _pair_index(other, b)
+                                    if d >= 0:
+                                        s += rail_comp[elem[k], d, ia, ib] * loads[j, other, b]
+                                    else:
+                                        s += rail_comp[elem[j], -d, ib, ia] * loads[j, other, b]
+                            spread[a] += s
+                    for a in range(10):
+                        u_new[rail_dofs[side, elem[k], a]] += spread[a]
+                        local[k, side, a] += spread[a]
+            pending = True
             for k in range(n_ws):
                 iv, w = k // 4, k % 4
                 for i in range(nv):
@@ -982,12 +1046,8 @@ def _time_loop(n_steps, every, dt, speed, x_start, offsets, active_end,
                         gw[k, p, c] = gw_new[k, p, c]
                     for c in range(3):
                         pr[k, p, c] = pr_new[k, p, c]
-        if it > 0:
-            corr_sum[:lo] = 0.0
-            backward_solve(e_up_ptr, e_up_val, e_inv_diag, corr_sum, 0, lo)
-            for i in range(lo):
-                u_new[i] += corr_sum[i]
-            corr_sum[:] = 0.0
+        if step > 0:
+            backward_solve(e_up_ptr, e_up_val, e_inv_diag, u_new, 0, lo)
         # the forces the next step starts from
         for k in range(n_ws):
             for p in range(n_p):
@@ -1209,8 +1269,12 @@ def build_model(config: Mapping[str, Any], contact_table: xr.Dataset | None = No
     dt = sim["dt"]
     effective = envelope_factor(k_mat + (4.0 / dt**2) * m_mat + (2.0 / dt) * c_mat)
     static = envelope_factor(k_mat)
-    compliance = np.stack([element_compliance(effective, rail_dofs[side], n, 0)[:, 0]
-                           for side in range(2)])
+    reach = int(np.ceil(_LOCAL_REACH / rail_le - 1e-9))
+    # both rails' element DOFs as one chain: (left, right) of the first node, then of
+    # the second (the order of _pair_index)
+    pair_dofs = np.concatenate([rail_dofs[0, :, :5], rail_dofs[1, :, :5],
+                                rail_dofs[0, :, 5:], rail_dofs[1, :, 5:]], axis=1)
+    compliance = element_compliance(effective, pair_dofs, n, reach)
 
     vm = np.array([v.mass for v in vehicles])
     vc = np.array([v.damping for v in vehicles])
@@ -1497,7 +1561,8 @@ def run(model: Model, x: np.ndarray | None, rails: Mapping[str, np.ndarray] | No
     status, step, wheel_index = _time_loop(
         model.n_steps, model.output_every, model.dt, model.speed, model.x_start,
         model.offsets, model.active_end, *model.newmark, *model.effective, model.rail_x0,
-        model.rail_element_length, model.rail_dofs, model.rail_compliance, model.midspan_dofs,
+        model.rail_element_length, model.rail_dofs, model.rail_compliance,
+        model.rail_compliance.shape[1] - 1, model.midspan_dofs,
         model.vehicle_mass, model.vehicle_damping, model.vehicle_effective_inverse,
         model.vehicle_gravity, model.wheelset_dofs, model.nominal_radius, model.table,
         model.table_y0, model.table_dy, model.head_height, model.shear_modulus,
