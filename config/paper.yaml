@@ -1,16 +1,19 @@
 # The paper's spatial case (Yu & Mao 2017, Sec. 4): 8 cars at 250 km/h starting 100 m
 # before the three 32 m spans of the 3D bridge (girders with vertical and lateral bending
 # and torsion, bearings, piers; the track at e = 2.5 m), all four irregularity components,
-# 400 PDEM points and 9999 MCM samples: about 13 s a sample on one core, so run it in
-# parts or on a cluster (profiles/slurm). Use on top of the default:
+# 401 PDEM points (the paper's 400 and one: a prime, see points) and 9999 MCM samples:
+# about 13 s a sample on one core, so run it in parts or on a cluster (profiles/slurm).
+# Use on top of the default:
 #   snakemake --cores 2 --configfile config/config.yaml config/paper.yaml
 # make bench CONFIG="config/config.yaml config/paper.yaml" times one sample.
 study:
   name: paper
   results: results/paper
 points:
-  n_points: 400
-  lattice: cbc                  # 40 dimensions: no Korobov set of n = 400 has 40 distinct columns
+  n_points: 401                 # prime: every Korobov vector is a candidate (none of n = 400 has 40
+  lattice: adapted              # distinct columns); the one that integrates the run's irregularity
+                                # best kept the lateral responses' std within 1.2 x MCM's own bound in 40
+                                # and 80 dimensions; CBC 400 1.9 x, Korobov 3.7 x (README, spatial)
   mcm:
     n_samples: 9999
 irregularity:

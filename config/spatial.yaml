@@ -1,14 +1,16 @@
 # The spatial model through every stage in a few minutes on 2 cores: a tractor and a
 # trailer at 250 km/h over the three 32 m spans of the 3D bridge (bearings, piers, the
 # track at e = 2.5 m), all four irregularity components with 2 harmonics each
-# (16 dimensions), 101 PDEM points against 400 MCM samples. Use on top of the default:
+# (16 dimensions), 101 PDEM points against 400 MCM samples: too few for the lateral forces
+# (README, spatial; config/paper.yaml has the paper's count). Use on top of the default:
 #   snakemake --cores 2 --configfile config/config.yaml config/spatial.yaml
 study:
   name: spatial
   results: results/spatial
 points:
-  n_points: 101
-  lattice: cbc
+  n_points: 101                 # prime: every Korobov vector is a candidate
+  lattice: adapted              # in 16 dimensions the lateral force's std came 11 % off MCM's with 101
+                                # points (CBC 52 %, Korobov 40 %, random 14 %; README, spatial)
   mcm:
     n_samples: 400
 irregularity:
