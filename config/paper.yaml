@@ -2,7 +2,8 @@
 # before the three 32 m spans of the 3D bridge (girders with vertical and lateral bending
 # and torsion, bearings, piers; the track at e = 2.5 m), all four irregularity components,
 # 401 PDEM points (the paper's 400 and one: a prime, see points) and 9999 MCM samples:
-# about 13 s a sample on one core, so run it in parts or on a cluster (profiles/slurm).
+# about 6 s a sample on one core (10,400 samples: 18 h on one core), so run it in parts or on
+# a cluster (profiles/slurm).
 # Use on top of the default:
 #   snakemake --cores 2 --configfile config/config.yaml config/paper.yaml
 # make bench CONFIG="config/config.yaml config/paper.yaml" times one sample.
