@@ -110,27 +110,27 @@ def test_coupled_modes_are_named_as_the_bridges_own(table):
     # modes are the bridge's 8 lowest, named by the bridge's own naming from the deck
     # part of their shapes (before: "track", the girders taken from the mass graph,
     # which on the 3D deck holds the vertical DOFs only), each carrying > 90 % of its
-    # kinetic energy in the girders. Paired in order of name, the track's mass lowers
-    # the vertical modes (measured 1.8 %: the rails and slabs moving with the deck add
-    # 3.7 % to its mass), the lateral ones rise by < 1 % (measured +0.02 to +0.8 %: the
-    # rails' lateral bending and fasteners stiffen the deck), and it leaves the longitudinal
-    # mode alone (the rails have no axial DOF: measured 2e-14)
+    # kinetic energy in the girders. Paired in order of name with the bridge alone
+    # carrying the whole deck mass (the track's included), as Table 1's model: the
+    # vertical modes agree (measured 0.016 %: at these frequencies the track moves with
+    # the deck), the longitudinal one too (the track moves with the deck along its axis;
+    # 11 % high before its mass was kept on the deck's axial DOFs), and the lateral ones
+    # are up to 3 % stiffer (measured +1.7 to +2.6 %: the rails' lateral bending runs on
+    # past the abutments onto the ground)
     root = Path(__file__).resolve().parents[1]
     config = load_config(root / "config/config.yaml", root / "config/spatial.yaml")
     model = spatial.build_model(config, table)
     coupled = model_modes(model, 8)
-    alone = bridge_modes(model.deck, 8)
+    whole = bridge_modes(spatial_bridge(config["bridge"]), 8)
     assert coupled.description[0] == "pier/beam longitudinal"
-    assert sorted(coupled.description) == sorted(alone.description)
+    assert sorted(coupled.description) == sorted(bridge_modes(model.deck, 8).description)
+    assert sorted(coupled.description) == sorted(whole.description)
     assert np.all(coupled.energy[:, :-1].sum(axis=1) > 0.9)
-    for name in set(alone.description):
-        f_coupled = coupled.frequency[np.array(coupled.description) == name]
-        f_alone = alone.frequency[np.array(alone.description) == name]
-        ratio = f_coupled / f_alone
-        if "vertical" in name:
-            np.testing.assert_array_less(ratio, 0.99)
-            np.testing.assert_array_less(0.97, ratio)
-        elif "lateral" in name:
-            np.testing.assert_allclose(ratio, 1.0, atol=0.01)
+    for name in set(whole.description):
+        ratio = (coupled.frequency[np.array(coupled.description) == name]
+                 / whole.frequency[np.array(whole.description) == name])
+        if "lateral" in name:
+            np.testing.assert_array_less(1.0, ratio)
+            np.testing.assert_array_less(ratio, 1.03)
         else:
-            np.testing.assert_allclose(ratio, 1.0, rtol=1e-9)
+            np.testing.assert_allclose(ratio, 1.0, rtol=1e-3)

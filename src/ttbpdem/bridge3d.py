@@ -32,7 +32,9 @@ track's mass, in the spatial model (:meth:`SpatialBridge.coupled_rayleigh`).
 Mass: the concrete ``density * A(x)`` plus the rest of the deck's mass per metre (track
 and secondary dead load), ``bridge.mass_per_length - density * A_mid`` less whatever
 track mass a coupled model carries on its own masses, spread evenly along the girder
-axis with a radius of gyration about it for the roll inertia.
+axis with a radius of gyration about it for the roll inertia. That track mass stays on
+the deck's axial DOFs: the coupled model's rails and slabs move vertically and laterally
+only, and along the axis they go with the deck.
 
 References
 ----------
@@ -419,7 +421,8 @@ def spatial_bridge(bridge: Mapping[str, Any], track_mass_per_length: float = 0.0
         and ``spatial`` (the schema's ``bridge.spatial``: sections, bearings, piers).
     track_mass_per_length : float
         Track mass per metre that a coupled model carries on its own masses, kg/m
-        (>= 0), taken off the deck mass the girder carries.
+        (>= 0), taken off the deck mass the girder carries in bending, torsion and
+        roll, kept on its axial DOFs (the track has none).
 
     Returns
     -------
@@ -477,6 +480,11 @@ def spatial_bridge(bridge: Mapping[str, Any], track_mass_per_length: float = 0.0
             dofs = np.concatenate([_node(girder_nodes[j, e]), _node(girder_nodes[j, e + 1])])
             k_asm.add(dofs, ke)
             m_asm.add(dofs, me)
+            # the coupled model's track has no longitudinal DOF: held to the deck by its
+            # fasteners and mortar, it moves with it along the axis (a bar's consistent
+            # mass on the axial DOFs)
+            m_asm.add(dofs[[0, 6]], track_mass_per_length * le / 6.0 * np.array([[2.0, 1.0],
+                                                                              [1.0, 2.0]]))
 
     top_nodes: list[int | None] = [None] * (n_spans + 1)
     supports = _pier_supports(n_spans, pier, p_where)
