@@ -995,9 +995,9 @@ def _time_loop(n_steps, every, dt, speed, x_start, offsets, active_end,
             # apply the increments to the structure and the vehicles: from the forces
             # applied so far (gw, pr) to the new ones along the current directions. The
             # rail under each wheel moves by the compliance blocks between its element
-            # and those of the wheels on its rail within reach (the rest, farther than
-            # the reach, move it less than 1e-5 of its own load: a local update); the
-            # increments are solved for exactly once the forces have converged on them
+            # and those of the wheels on both rails within the reach (_LOCAL_REACH: a
+            # local update); the increments are solved for exactly once the forces have
+            # converged on them
             for k in range(n_ws):
                 for side in range(2):
                     for a in range(10):
@@ -1211,11 +1211,11 @@ def build_model(config: Mapping[str, Any], contact_table: xr.Dataset | None = No
         n_layers, n_lat, index = stack.n_layers, stack.n_lateral, layer_index[stack.section]
         v_k, v_c = stack.stiffness, stack.damping
         l_k, l_c = stack.lateral_stiffness, stack.lateral_damping
+        if deck is None:
+            g_dofs, g_weights = girder_point(xs, girder, girder_index, girder_dofs)
+            a_dofs, a_weights = np.zeros(0, dtype=np.int64), np.zeros(0)
         for side in range(2):
-            if deck is None:
-                g_dofs, g_weights = girder_point(xs, girder, girder_index, girder_dofs)
-                a_dofs, a_weights = np.zeros(0, dtype=np.int64), np.zeros(0)
-            else:
+            if deck is not None:
                 # the deck point under the rail, on its rigid arm (Fig. 7)
                 local, arm = deck_attachment(deck, xs, deck.track_eccentricity
                                              + _SIDE_SIGN[side] * rail_offset,
@@ -1285,12 +1285,11 @@ def build_model(config: Mapping[str, Any], contact_table: xr.Dataset | None = No
     saturation = config["contact"]["saturation"]
     contact = config["contact"]
     n_steps = int(np.ceil(layout.duration(config) / dt - 1e-9))
-    front = (-float(config["simulation"]["start_before_bridge"])
-             + layout.speed(config) * dt * np.arange(n_steps + 1))
+    x_start = -float(config["simulation"]["start_before_bridge"])
+    front = x_start + layout.speed(config) * dt * np.arange(n_steps + 1)
     return Model(
         dt=dt, n_steps=n_steps,
-        output_every=sim["every"], speed=layout.speed(config),
-        x_start=-float(config["simulation"]["start_before_bridge"]),
+        output_every=sim["every"], speed=layout.speed(config), x_start=x_start,
         offsets=layout.axle_offsets(config).ravel(), n_vehicles=len(vehicles),
         gravity=sim["gravity"], contact_tolerance=sim["tol"], max_iterations=sim["iters"],
         newmark=union_csr(m_mat, c_mat), effective=effective, static=static,
