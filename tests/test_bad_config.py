@@ -37,6 +37,57 @@ BAD = {
     "critical_damping": ("bridge: {damping_ratio: 1.0}", ["bridge.damping_ratio", "< 1"]),
     "exponent_out_of_range": ("track: {fastener: {stiffness: -3.25e7}}",
                               ["track.fastener.stiffness", "-32500000.0", "> 0"]),
+    "modulation_reversed": ("irregularity: {modulation: {start: 50.0, end: 10.0}}",
+                            ["irregularity.modulation", "50.0", "10.0"]),
+    "component_the_model_ignores": ("irregularity: {components: [alignment]}",
+                                    ["irregularity.components", "alignment", "'planar'",
+                                     "allowed: ['vertical_profile', 'cross_level']"]),
+    "planar_on_the_3d_bridge": ("bridge: {spatial: {enabled: true}}",
+                                ["bridge.spatial.enabled", "planar"]),
+    "overhangs_inconsistent": ("train: {vehicle_types: {trailer: {front_overhang: 1.0, "
+                               "rear_overhang: 1.0}}}",
+                               ["train.vehicle_types.trailer", "front_overhang", "must equal L"]),
+}
+
+SPATIAL_CI, SPATIAL = ROOT / "config/spatial-ci.yaml", ROOT / "config/spatial.yaml"
+# id: (the base file over config/config.yaml, YAML over it, fragments both doors' messages
+# hold): the spatial model's constraints, each of which once passed both doors and failed
+# in a job
+BAD_SPATIAL = {
+    "taper_beyond_half_span": (SPATIAL, "bridge: {spatial: {taper_length: 25.0}}",
+                               ["bridge.spatial.taper_length", "25.0", "16.0"]),
+    "rayleigh_modes_repeated": (SPATIAL, "bridge: {spatial: {rayleigh_modes: [1, 1]}}",
+                                ["bridge.spatial.rayleigh_modes", "[1, 1]", "1 <= i < j"]),
+    "rayleigh_mode_beyond_the_bridge": (SPATIAL,
+                                        "bridge: {spatial: {rayleigh_modes: [1, 100000]}}",
+                                        ["bridge.spatial.rayleigh_modes", "100000", "DOFs"]),
+    "girder_heavier_than_the_deck": (SPATIAL, "bridge: {spatial: {density: 10000.0}}",
+                                     ["bridge.spatial.density", "10000.0",
+                                      "bridge.mass_per_length"]),
+    "track_off_the_deck": (SPATIAL, "bridge: {spatial: {track_eccentricity: 100.0}}",
+                           ["bridge.spatial.track_eccentricity", "100", "<= 10"]),
+    "shift_step_not_dividing": (SPATIAL_CI, "contact: {lateral_shift: {step: 0.02}}",
+                                ["contact.lateral_shift.step", "0.02", "divide"]),
+    "shift_step_coarser_than_amplitudes": (SPATIAL_CI, "contact: {lateral_shift: {step: 5.0e-4}}",
+                                           ["contact.lateral_shift.step", "0.0005", "quarter"]),
+    "gauge_below_back_to_back": (SPATIAL_CI, "contact: {gauge: 1.0}",
+                                 ["contact.gauge", "1.0", "contact.back_to_back"]),
+    "rail_cant": (SPATIAL_CI, "contact: {rail_cant: 0.5}", ["contact.rail_cant", "0.5", "<= 0.1"]),
+    "amplitude_beyond_the_shifts": (SPATIAL_CI, "contact: {conicity_amplitudes: [0.02]}",
+                                    ["contact.conicity_amplitudes", "0.02", "0.012"]),
+    "shifts_short_of_the_flange": (SPATIAL_CI, "contact: {lateral_shift: {min: -0.001, max: 0.001},"
+                                   " conicity_amplitudes: [0.001]}",
+                                   ["contact.lateral_shift.max", "0.001", "flange contact",
+                                    "9.75 mm"]),
+    "gauge_widened_beyond_the_shifts": (SPATIAL_CI, "contact: {gauge: 1.450}",
+                                        ["contact.lateral_shift.max", "flange contact"]),
+    "ramp_onto_the_bridge": (SPATIAL_CI, "simulation: {lateral_ramp: 40.0}",
+                             ["simulation.lateral_ramp", "40.0",
+                              "simulation.start_before_bridge = 30.0"]),
+    "wheel_radius_unused": (SPATIAL_CI, "train: {vehicle_types: {tractor: {Rw0: 0.43}}}",
+                            ["Rw0", "'tractor': 0.43", "contact.nominal_rolling_radius"]),
+    "vehicle_type_named": (SPATIAL_CI, "train: {vehicle_types: {tractor: {k1y: 0.0}}}",
+                           ["train.vehicle_types.tractor", "k1y"]),
 }
 
 # id: (file text or None for no file, the CLI's message, Snakemake's)
@@ -44,6 +95,10 @@ BAD_FILES = {
     "missing": (None, "No such file or directory", "No such file or directory"),
     "list": ("- simulation\n- bridge\n", "must be a mapping of config sections",
              "keys at top level"),
+    "empty": ("", "empty", "keys at top level"),
+    "key_twice": ("simulation: {dt: 0.001}\npoints: {n_points: 31}\nsimulation: {model: planar}\n",
+                  "key 'simulation' appears twice (lines 1 and 3)",
+                  "key 'simulation' appears twice (lines 1 and 3)"),
 }
 
 
@@ -73,6 +128,20 @@ def test_both_doors_refuse_naming_the_key(tmp_path, results, capsys, text, fragm
     bad.write_text(text + "\n")
     for door, (code, message) in (("ttbpdem validate", _cli(capsys, results, str(bad))),
                                   ("snakemake -n", _snakemake(results, str(bad)))):
+        assert code != 0, f"{door} accepted {text!r}"
+        assert "invalid configuration" in message, f"{door}: {message}"
+        for fragment in fragments:
+            assert fragment in message, f"{door}: {fragment!r} not in {message}"
+
+
+@pytest.mark.parametrize("base, text, fragments", BAD_SPATIAL.values(), ids=BAD_SPATIAL.keys())
+def test_both_doors_refuse_the_spatial_models_constraints(tmp_path, results, capsys, base, text,
+                                                         fragments):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(text + "\n")
+    files = (str(base), results, str(bad))
+    for door, (code, message) in (("ttbpdem validate", _cli(capsys, *files)),
+                                  ("snakemake -n", _snakemake(*files))):
         assert code != 0, f"{door} accepted {text!r}"
         assert "invalid configuration" in message, f"{door}: {message}"
         for fragment in fragments:

@@ -6,8 +6,18 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
-from ttbpdem.contact.geometry import min_gap_contact, solve_contact, trace_line_contact
-from ttbpdem.contact.profiles import pair_from_config, place_pair, profile_from_points
+from ttbpdem.contact.geometry import (
+    flange_contact_shift,
+    min_gap_contact,
+    solve_contact,
+    trace_line_contact,
+)
+from ttbpdem.contact.profiles import (
+    pair_from_config,
+    place_pair,
+    profile_from_points,
+    resolved_geometry,
+)
 from ttbpdem.contact.table import contact_jumps
 
 CONE = 1.0 / 40.0  # tan(gamma)
@@ -187,3 +197,20 @@ def test_invalid_inputs_are_rejected():
         trace_line_contact(pair, [0.0], yaw=0.2)
     with pytest.raises(ValueError, match="method"):
         solve_contact(pair, [0.0], method="newton")
+
+
+@pytest.mark.parametrize("wheel, rail", [("lma", "chn60"), ("s1002", "uic60")])
+def test_flange_contact_moves_out_by_half_the_gauge_widening(wheel, rail):
+    # the rails translate outwards by half the widening, so a wheel reaches the same
+    # contact angle on its flange that much further out (to the grid step)
+    def flange(gauge_widening):
+        nominal = resolved_geometry({"wheel_profile": wheel, "rail_profile": rail})
+        pair = pair_from_config({"wheel_profile": wheel, "rail_profile": rail,
+                                 "gauge": nominal["gauge"] + gauge_widening})
+        return [flange_contact_shift(pair, side, step=1e-4) for side in ("left", "right")]
+
+    base, wide = flange(0.0), flange(0.004)
+    assert base[0] == base[1] and wide[0] == wide[1]        # the pairs are symmetric
+    assert abs(wide[0] - base[0] - 0.002) <= 1e-4 + 1e-12
+    # the tread runs below 15 degrees; the flange is reached within the default table
+    assert 0.005 < base[0] < 0.012

@@ -124,3 +124,30 @@ def test_quadrature_error_finds_what_the_discrepancy_misses():
     assert adapted == pytest.approx(score(points.rank1_lattice(n, vec)), rel=1e-12)
     assert adapted < 0.2 < min(random)
     assert korobov_cd > 0.5
+
+
+@pytest.mark.parametrize("spectrum, rails_scale", [("german_low_interference", True),
+                                                   ("chinese_high_speed", False)])
+def test_half_gauge_scales_the_rails_only_where_the_spectrum_gives_an_angle(spectrum,
+                                                                            rails_scale):
+    # Eq. (33): r_ZL - r_ZR = 2 c_h b0. The German spectra give the cross-level angle c_h,
+    # so the rails' height difference scales with b0; the Chinese one gives the height
+    # difference dh, stored as the angle dh / (2 b0), so the rails do not depend on b0.
+    section = {**load_config()["irregularity"], "spectrum": spectrum, "n_harmonics": 2,
+               "components": ["vertical_profile", "cross_level"]}
+    theta = np.random.default_rng(3).uniform(size=(31, irregularity.dimension(section)))
+    x = np.linspace(-50.0, 150.0, 401)
+    a, b = (irregularity.irregularity_dataset(theta, x, {**section, "half_gauge": b0},
+                                              (0.0, 96.0)) for b0 in (0.7475, 0.8))
+    ratio = 0.8 / 0.7475
+    diff_a = a["vertical_left"].values - a["vertical_right"].values
+    diff_b = b["vertical_left"].values - b["vertical_right"].values
+    scale, angle = np.abs(diff_a).max(), 1e-12 * np.abs(a["cross_level"].values).max()
+    if rails_scale:
+        np.testing.assert_allclose(b["cross_level"].values, a["cross_level"].values, rtol=0,
+                                   atol=angle)
+        np.testing.assert_allclose(diff_b, ratio * diff_a, rtol=0, atol=1e-12 * scale)
+    else:
+        np.testing.assert_allclose(b["cross_level"].values, a["cross_level"].values / ratio,
+                                   rtol=0, atol=angle)
+        np.testing.assert_allclose(diff_b, diff_a, rtol=0, atol=1e-12 * scale)

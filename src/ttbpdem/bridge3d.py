@@ -72,9 +72,9 @@ from ttbpdem.track import (
     positive_value,
 )
 
-__all__ = ["NODE_DOFS", "Section", "SpatialBridge", "BridgeModes", "frame_element_matrices",
-           "rigid_arm", "spatial_bridge", "deck_attachment", "bridge_modes",
-           "describe_mode", "deck_named_modes"]
+__all__ = ["NODE_DOFS", "Section", "SpatialBridge", "BridgeModes", "check_parameters",
+           "frame_element_matrices", "n_dofs", "rigid_arm", "spatial_bridge",
+           "deck_attachment", "bridge_modes", "describe_mode", "deck_named_modes"]
 
 #: DOFs of a node, in order: translations along and rotations about x, y, z.
 NODE_DOFS: tuple[str, ...] = ("ux", "uy", "uz", "rx", "ry", "rz")
@@ -425,6 +425,64 @@ def _node(node: int) -> np.ndarray:
     return 6 * node + np.arange(6)
 
 
+def n_dofs(bridge: Mapping[str, Any]) -> int:
+    """Number of DOFs of the spatial bridge of the config's ``bridge`` section: six per
+    node of the girders (``elements_per_span + 1`` per span) and of the piers."""
+    pier = bridge["spatial"]["pier"]
+    n_piers = _pier_supports(int(bridge["n_spans"]), pier, "bridge.spatial.pier").size
+    return 6 * (int(bridge["n_spans"]) * (int(bridge["elements_per_span"]) + 1)
+                + n_piers * (int(pier["elements"]) + 1))
+
+
+def check_parameters(bridge: Mapping[str, Any], track_mass_per_length: float = 0.0) -> None:
+    """Check the relations between the keys of the config's ``bridge`` section that the
+    spatial bridge needs (the schema checks each key alone); :func:`spatial_bridge` and
+    the spatial model's ``check_config`` call it.
+
+    Raises
+    ------
+    ValueError
+        Naming the key, its value and what is allowed: ``elements_per_span`` even,
+        ``taper_length`` within half the span, the girder's concrete and the modelled
+        track within ``mass_per_length``, ``damping_ratio`` in [0, 1), ``rayleigh_modes``
+        two modes ``1 <= i < j`` of the bridge (at most its DOFs less two), a pier of at
+        least one element, ``pier.abutments`` with at least two spans.
+    """
+    sp_cfg, where = bridge["spatial"], "bridge.spatial"
+    n_spans, n_el = int(bridge["n_spans"]), int(bridge["elements_per_span"])
+    if n_spans < 1 or n_el < 2 or n_el % 2:
+        raise ValueError("bridge.n_spans must be >= 1 and bridge.elements_per_span an even "
+                         f"integer >= 2, got {n_spans}, {n_el}")
+    length = positive_value(bridge, "span_length", "bridge")
+    taper = non_negative_value(sp_cfg, "taper_length", where)
+    if taper > length / 2:
+        raise ValueError(f"{where}.taper_length = {taper} m must be at most half of "
+                         f"bridge.span_length ({length / 2} m): the section tapers from each "
+                         f"support towards mid-span")
+    if track_mass_per_length < 0:
+        raise ValueError(f"track_mass_per_length must be >= 0, got {track_mass_per_length}")
+    density = positive_value(sp_cfg, "density", where)
+    concrete = density * positive_value(sp_cfg["mid_section"], "A", f"{where}.mid_section")
+    mass = positive_value(bridge, "mass_per_length", "bridge")
+    if concrete + track_mass_per_length > mass:
+        raise ValueError(f"bridge.mass_per_length = {mass:.0f} kg/m must cover the girder's "
+                         f"concrete ({where}.density {density} kg/m3 * mid_section.A = "
+                         f"{concrete:.0f} kg/m) and the modelled track "
+                         f"({track_mass_per_length:.0f} kg/m): lower the density or raise "
+                         f"mass_per_length")
+    zeta = float(bridge["damping_ratio"])
+    if not 0.0 <= zeta < 1.0:
+        raise ValueError(f"bridge.damping_ratio must lie in [0, 1), got {zeta}")
+    if int(sp_cfg["pier"]["elements"]) < 1:
+        raise ValueError(f"{where}.pier.elements must be >= 1, got {sp_cfg['pier']['elements']}")
+    n = n_dofs(bridge)
+    modes = [int(i) for i in sp_cfg["rayleigh_modes"]]
+    if len(modes) != 2 or not 1 <= modes[0] < modes[1] <= n - 2:
+        raise ValueError(f"{where}.rayleigh_modes = {modes} must be two mode numbers "
+                         f"1 <= i < j <= {n - 2} of the bridge ({n} DOFs), numbered from 1 "
+                         f"by frequency")
+
+
 def spatial_bridge(bridge: Mapping[str, Any], track_mass_per_length: float = 0.0
                    ) -> SpatialBridge:
     """Assemble the spatial bridge of the config's ``bridge`` section.
@@ -449,30 +507,17 @@ def spatial_bridge(bridge: Mapping[str, Any], track_mass_per_length: float = 0.0
         the spatial model refits the coefficients so that its coupled modes matching
         those get it (:meth:`SpatialBridge.coupled_rayleigh`).
     """
+    check_parameters(bridge, track_mass_per_length)
     sp_cfg = bridge["spatial"]
-    n_spans = int(bridge["n_spans"])
-    n_el = int(bridge["elements_per_span"])
-    if n_spans < 1 or n_el < 2 or n_el % 2:
-        raise ValueError("bridge.n_spans must be >= 1 and bridge.elements_per_span an even "
-                         f"integer >= 2, got {n_spans}, {n_el}")
+    n_spans, n_el = int(bridge["n_spans"]), int(bridge["elements_per_span"])
     length = positive_value(bridge, "span_length", "bridge")
     young = positive_value(bridge, "E", "bridge")
     where = "bridge.spatial"
     mid = _section(sp_cfg["mid_section"], f"{where}.mid_section")
     end = _section(sp_cfg["end_section"], f"{where}.end_section")
-    taper = non_negative_value(sp_cfg, "taper_length", where)
-    if taper > length / 2:
-        raise ValueError(f"{where}.taper_length must be at most span_length / 2 "
-                         f"({length / 2} m), got {taper}")
-    density = positive_value(sp_cfg, "density", where)
-    if track_mass_per_length < 0:
-        raise ValueError(f"track_mass_per_length must be >= 0, got {track_mass_per_length}")
-    rest = positive_value(bridge, "mass_per_length", "bridge") - density * mid.area
-    rest -= track_mass_per_length
-    if rest < 0:
-        raise ValueError(f"bridge.mass_per_length must cover the girder's concrete "
-                         f"({density * mid.area:.0f} kg/m at the mid section) and the "
-                         f"modelled track ({track_mass_per_length:.0f} kg/m)")
+    taper = float(sp_cfg["taper_length"])
+    density = float(sp_cfg["density"])
+    rest = float(bridge["mass_per_length"]) - density * mid.area - track_mass_per_length
     gyration = non_negative_value(sp_cfg, "radius_of_gyration", where)
     bearing = sp_cfg["bearing"]
     b_where = f"{where}.bearing"
@@ -511,12 +556,7 @@ def spatial_bridge(bridge: Mapping[str, Any], track_mass_per_length: float = 0.0
     piers = pier_asm.matrix(n) if pier_asm.vals else sp.csr_matrix((n, n))
     stiffness, mass = (k_asm.matrix(n) + piers).tocsr(), m_asm.matrix(n)
     zeta = float(bridge["damping_ratio"])
-    if not 0.0 <= zeta < 1.0:
-        raise ValueError(f"bridge.damping_ratio must lie in [0, 1), got {zeta}")
     modes = [int(i) for i in sp_cfg["rayleigh_modes"]]
-    if len(modes) != 2 or not 1 <= modes[0] < modes[1]:
-        raise ValueError(f"{where}.rayleigh_modes must be two mode numbers 1 <= i < j, "
-                         f"got {modes}")
     frequency, shapes = _eigen(stiffness, mass, modes[1])
     reference = [modes[0] - 1, modes[1] - 1]
     omega = 2.0 * np.pi * frequency[reference]
@@ -548,8 +588,6 @@ def _add_piers(pier: Mapping[str, Any], p_where: str, n_spans: int, length: floa
         n_piers = supports.size
         height = positive_value(pier, "height", p_where)
         n_pel = int(pier["elements"])
-        if n_pel < 1:
-            raise ValueError(f"{p_where}.elements must be >= 1, got {n_pel}")
         psec = _section(pier, p_where, lateral_key="Ix")
         p_young = positive_value(pier, "E", p_where)
         p_mass = positive_value(pier, "density", p_where) * psec.area

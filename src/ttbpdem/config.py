@@ -23,7 +23,8 @@ from typing import Any
 import jsonschema
 import yaml
 
-__all__ = ["ConfigError", "load_config", "validate_config", "schema", "default_config_path"]
+__all__ = ["ConfigError", "check_config_files", "load_config", "validate_config", "schema",
+           "default_config_path"]
 
 
 class ConfigError(ValueError):
@@ -178,15 +179,56 @@ def _semantic_checks(config: Mapping[str, Any]) -> list[str]:
     if unknown:
         problems.append(f"config key 'train.composition': unknown vehicle type(s) {unknown}; "
                         f"allowed: {sorted(train['vehicle_types'])}")
-    for name, v in train["vehicle_types"].items():
-        if not v["Lt"] < v["Lc"] or 2 * (v["Lc"] + v["Lt"]) > v["L"]:
-            problems.append(f"config key 'train.vehicle_types.{name}': need Lt < Lc and the "
-                            f"wheelbase 2 (Lc + Lt) within the vehicle length L")
+    problems += _vehicle_type_checks(train["vehicle_types"])
     if problems:
         return problems
     problems += _point_checks(config)
     problems += _response_checks(config)
+    problems += _irregularity_checks(config)
     problems += _model_checks(config)
+    return problems
+
+
+def _vehicle_type_checks(types: Mapping[str, Mapping[str, Any]]) -> list[str]:
+    """Each vehicle type's axles inside it (:func:`ttbpdem.layout.body_centre`)."""
+    from .layout import body_centre
+
+    problems = []
+    for name, v in types.items():
+        if not v["Lt"] < v["Lc"] or 2 * (v["Lc"] + v["Lt"]) > v["L"]:
+            problems.append(f"config key 'train.vehicle_types.{name}': need Lt < Lc and the "
+                            f"wheelbase 2 (Lc + Lt) within the vehicle length L")
+            continue
+        try:
+            body_centre(v)
+        except ValueError as err:
+            problems.append(f"config key 'train.vehicle_types.{name}': {err}")
+    return problems
+
+
+def _irregularity_checks(config: Mapping[str, Any]) -> list[str]:
+    """The modulated zone (:func:`ttbpdem.irregularity.modulation_envelope`) and the
+    components against the rail irregularities the model reads."""
+    import numpy as np
+
+    from . import irregularity, layout
+    from .models import get
+
+    section, problems = config["irregularity"], []
+    try:
+        irregularity.modulation_envelope(np.zeros(1), section,
+                                         (0.0, layout.bridge_length(config)))
+    except ValueError as err:
+        problems.append(f"config key 'irregularity.modulation': {err}")
+    model = get(config["simulation"]["model"])
+    unused = [c for c in section["components"]
+              if not set(irregularity.rail_variables([c])) & set(model.irregularities)]
+    if unused:
+        usable = [c for c in irregularity.COMPONENTS
+                  if set(irregularity.rail_variables([c])) & set(model.irregularities)]
+        problems.append(f"config key 'irregularity.components': {unused} have no effect on "
+                        f"simulation.model {model.name!r}, which reads "
+                        f"{list(model.irregularities)}; allowed: {usable}")
     return problems
 
 
@@ -296,17 +338,35 @@ def _merge(base: dict[str, Any], override: Mapping[str, Any]) -> dict[str, Any]:
     return out
 
 
+class _UniqueKeyLoader(yaml.SafeLoader):
+    """A safe YAML loader that refuses a mapping with a key twice (PyYAML and Snakemake
+    keep the last silently, dropping the first block without a word)."""
+
+    def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> dict:
+        first: dict[Any, int] = {}
+        for key_node, _ in node.value:
+            key = self.construct_object(key_node, deep=True)
+            if isinstance(key, (str, int, float, bool)) and key in first:
+                raise yaml.constructor.ConstructorError(
+                    None, None, f"key {key!r} appears twice (lines {first[key] + 1} and "
+                    f"{key_node.start_mark.line + 1}): merge the two blocks",
+                    key_node.start_mark)
+            first.setdefault(key, key_node.start_mark.line)
+        return super().construct_mapping(node, deep=deep)
+
+
 def _read_config_file(path: str | Path) -> dict[str, Any]:
-    """The mapping of config sections in the YAML file ``path`` (empty for an empty file).
+    """The mapping of config sections in the YAML file ``path``.
 
     Raises
     ------
     ConfigError
-        One line naming the file: it cannot be read, is not YAML or is not a mapping.
+        One line naming the file: it cannot be read, is not YAML (a key twice in a
+        mapping included), is empty or is not a mapping.
     """
     try:
         with open(path) as fh:
-            data = yaml.safe_load(fh)
+            data = yaml.load(fh, Loader=_UniqueKeyLoader)  # noqa: S506 (a SafeLoader)
     except OSError as err:
         raise ConfigError(f"config file {str(path)!r}: {err.strerror}") from None
     except yaml.YAMLError as err:
@@ -315,11 +375,26 @@ def _read_config_file(path: str | Path) -> dict[str, Any]:
         raise ConfigError(f"config file {str(path)!r}: not valid YAML{where} "
                           f"({getattr(err, 'problem', None) or err})") from None
     if data is None:
-        return {}
+        raise ConfigError(f"config file {str(path)!r}: empty; a config file sets at least one "
+                          f"section (study:, points:, ...)")
     if not isinstance(data, dict):
         raise ConfigError(f"config file {str(path)!r}: must be a mapping of config sections "
                           f"(study:, points:, ...) at its top level, got a {type(data).__name__}")
     return data
+
+
+def check_config_files(paths: Iterable[str | Path]) -> None:
+    """Read each config file as :func:`load_config` does, for the Snakefile: Snakemake
+    reads its ``--configfile`` files itself, keeping the last of a key given twice.
+
+    Raises
+    ------
+    ConfigError
+        The first file that cannot be read, is not YAML, has a key twice, is empty or is
+        not a mapping, naming it.
+    """
+    for path in paths:
+        _read_config_file(path)
 
 
 def load_config(*paths: str | Path, overrides: Mapping[str, Any] | None = None

@@ -18,7 +18,7 @@ lower than its design position), lateral ones positive towards the left rail.
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from functools import cache
 from typing import Any
 
@@ -125,11 +125,13 @@ def envelope(x: NDArray[np.float64], rate: float, start: float, end: float,
     smoothly (a slowly varying sinusoidal transition, Yu & Mao 2017 section 4).
     """
     if not 0 < rate <= 1:
-        raise ValueError(f"modulation.rate must be in (0, 1], got {rate}")
+        raise ValueError(f"rate must be in (0, 1], got {rate}")
     if not start < end:
-        raise ValueError(f"modulation start must be before its end, got [{start}, {end}]")
+        raise ValueError(f"start ({start} m) must be before end ({end} m; null: the "
+                         f"bridge's start and end)")
     if not 0 <= transition <= end - start:
-        raise ValueError(f"modulation.transition_length must be in [0, {end - start}] m")
+        raise ValueError(f"transition_length = {transition} m must be in [0, end - start = "
+                         f"{end - start}] m")
 
     def ramp(s: NDArray[np.float64]) -> NDArray[np.float64]:
         if transition == 0:
@@ -215,6 +217,13 @@ def harmonics_dataset(theta: NDArray[np.float64], section: Mapping[str, Any]) ->
     ds["harmonic"].attrs = {"units": "1", "long_name": "harmonic index"}
     ds.attrs.update({"spectrum": spectrum.name, "spectrum_description": spectrum.description})
     return ds
+
+
+def rail_variables(components: Iterable[str]) -> tuple[str, ...]:
+    """The rail irregularities (:func:`rail_irregularities`) that ``components`` make:
+    ``vertical_left/right`` from the vertical profile and cross level,
+    ``lateral_left/right`` from the alignment and gauge."""
+    return tuple(rail_irregularities({c: np.zeros(1) for c in components}, 1.0))
 
 
 def modulation_envelope(x: NDArray[np.float64], section: Mapping[str, Any],
@@ -363,6 +372,7 @@ def track_grid(extent: tuple[float, float], dx: float) -> NDArray[np.float64]:
 __all__ = [
     "COMPONENTS", "PARTITIONS", "band_edges", "dimension", "envelope", "fields",
     "filtered_variance", "harmonics_dataset", "irregularity_dataset", "map_harmonics",
-    "modulation_envelope", "quadrature_error", "rail_irregularities", "shf_amplitudes",
+    "modulation_envelope", "quadrature_error", "rail_irregularities", "rail_variables",
+    "shf_amplitudes",
     "synthesize", "track_grid",
 ]

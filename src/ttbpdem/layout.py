@@ -45,14 +45,14 @@ def body_centre(vtype: Mapping[str, Any]) -> float:
         return length / 2.0
     if front is not None and rear is not None:
         if abs(float(front) + 2.0 * lc + float(rear) - length) > 1e-3:
-            raise ValueError(f"vehicle type front_overhang + 2 Lc + rear_overhang = "
+            raise ValueError(f"front_overhang + 2 Lc + rear_overhang = "
                              f"{float(front) + 2.0 * lc + float(rear):.4f} m must equal L = "
                              f"{length} m (or give one overhang only)")
     front = float(front) if front is not None else length - 2.0 * lc - float(rear)
     rear = length - 2.0 * lc - front
     for name, value in (("front_overhang", front), ("rear_overhang", rear)):
         if value < lt:
-            raise ValueError(f"vehicle type {name} = {value:.4f} m must be >= Lt = {lt} m "
+            raise ValueError(f"{name} = {value:.4f} m must be >= Lt = {lt} m "
                              f"(wheelsets inside the vehicle; L = {length}, Lc = {lc})")
     return front + lc
 

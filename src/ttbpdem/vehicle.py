@@ -113,18 +113,18 @@ def spring_matrix(elongation: np.ndarray, coefficient: np.ndarray) -> np.ndarray
 def _check_planar_type(vtype: Mapping[str, Any]) -> None:
     missing = [key for key in PLANAR_KEYS if key not in vtype]
     if missing:
-        raise ValueError(f"vehicle type lacks the keys {missing}")
+        raise ValueError(f"lacks the keys {missing}")
     for key in ("Mc", "Jcy", "Mt", "Jty", "mw", "L", "Rw0"):
         if not float(vtype[key]) > 0:
-            raise ValueError(f"vehicle type {key} must be > 0, got {vtype[key]}")
+            raise ValueError(f"{key} must be > 0, got {vtype[key]}")
     for key in ("k1z", "k2z"):
         if not float(vtype[key]) > 0:
-            raise ValueError(f"vehicle type {key} must be > 0 (N/m), got {vtype[key]}")
+            raise ValueError(f"{key} must be > 0 (N/m), got {vtype[key]}")
     for key in ("c1z", "c2z", "Lc", "Lt"):
         if float(vtype[key]) < 0:
-            raise ValueError(f"vehicle type {key} must be >= 0, got {vtype[key]}")
+            raise ValueError(f"{key} must be >= 0, got {vtype[key]}")
     if 2.0 * (float(vtype["Lc"]) + float(vtype["Lt"])) > float(vtype["L"]):
-        raise ValueError("vehicle type needs 2 (Lc + Lt) <= L (axles inside the vehicle)")
+        raise ValueError("needs 2 (Lc + Lt) <= L (axles inside the vehicle)")
 
 
 def planar_vehicle(vtype: Mapping[str, Any]) -> VehicleMatrices:
@@ -253,31 +253,31 @@ def _spring_row(n_dofs: int, body_a: str, r_a: tuple[float, float, float], body_
 def _check_spatial_type(vtype: Mapping[str, Any]) -> None:
     missing = [key for key in SPATIAL_KEYS if key not in vtype]
     if missing:
-        raise ValueError(f"vehicle type lacks the keys {missing}")
+        raise ValueError(f"lacks the keys {missing}")
     for key in ("Mc", "Mt", "mw"):
         if not float(vtype[key]) > 0:
-            raise ValueError(f"vehicle type {key} must be > 0 (kg), got {vtype[key]}")
+            raise ValueError(f"{key} must be > 0 (kg), got {vtype[key]}")
     for key in ("Jcx", "Jcy", "Jcz", "Jtx", "Jty", "Jtz", "Jwx", "Jwz"):
         if not float(vtype[key]) > 0:
-            raise ValueError(f"vehicle type {key} must be > 0 (kg m2), got {vtype[key]}")
+            raise ValueError(f"{key} must be > 0 (kg m2), got {vtype[key]}")
     for key in ("k1x", "k1y", "k1z", "k2x", "k2y", "k2z"):
         if not float(vtype[key]) > 0:
-            raise ValueError(f"vehicle type {key} must be > 0 (N/m), got {vtype[key]}")
+            raise ValueError(f"{key} must be > 0 (N/m), got {vtype[key]}")
     for key in ("c1x", "c1y", "c1z", "c2x", "c2y", "c2z"):
         if not float(vtype[key]) >= 0:
-            raise ValueError(f"vehicle type {key} must be >= 0 (N s/m), got {vtype[key]}")
+            raise ValueError(f"{key} must be >= 0 (N s/m), got {vtype[key]}")
     for key in ("L", "Rw0", "b1", "b2", "b3", "b4"):
         if not float(vtype[key]) > 0:
-            raise ValueError(f"vehicle type {key} must be > 0 (m), got {vtype[key]}")
+            raise ValueError(f"{key} must be > 0 (m), got {vtype[key]}")
     for key in ("Lc", "Lt"):
         if not float(vtype[key]) >= 0:
-            raise ValueError(f"vehicle type {key} must be >= 0 (m), got {vtype[key]}")
+            raise ValueError(f"{key} must be >= 0 (m), got {vtype[key]}")
     for key in ("h1", "h2", "h3"):
         if not math.isfinite(float(vtype[key])):
-            raise ValueError(f"vehicle type {key} must be a finite height (m, any sign), "
+            raise ValueError(f"{key} must be a finite height (m, any sign), "
                              f"got {vtype[key]}")
     if 2.0 * (float(vtype["Lc"]) + float(vtype["Lt"])) > float(vtype["L"]):
-        raise ValueError("vehicle type needs 2 (Lc + Lt) <= L (axles inside the vehicle)")
+        raise ValueError("needs 2 (Lc + Lt) <= L (axles inside the vehicle)")
 
 
 def wheelset_positions(vtype: Mapping[str, Any]) -> np.ndarray:
@@ -508,10 +508,20 @@ def train_vehicles(config: Mapping[str, Any]) -> list[VehicleMatrices]:
     if unknown:
         raise ValueError(f"train.composition names unknown vehicle types {unknown}")
     gravity = float(config["simulation"]["gravity"])
-    built = {name: (spatial_vehicle(types[name], gravity) if model == "spatial"
-                    else VEHICLE_MODELS[model](types[name]))
+    built = {name: _vehicle(name, types[name], model, gravity)
              for name in sorted(set(composition))}
     return [built[name] for name in composition]
+
+
+def _vehicle(name: str, vtype: Mapping[str, Any], model: str, gravity: float
+             ) -> VehicleMatrices:
+    """The vehicle type ``name`` built for ``model``; a ValueError names its config key."""
+    try:
+        if model == "spatial":
+            return spatial_vehicle(vtype, gravity)
+        return VEHICLE_MODELS[model](vtype)
+    except ValueError as err:
+        raise ValueError(f"train.vehicle_types.{name}: {err}") from None
 
 
 def static_wheelset_loads(vehicle: VehicleMatrices, gravity: float) -> np.ndarray:

@@ -71,7 +71,7 @@ definitions:
       h1: {type: number, description: "car body centre above the secondary suspension, m"}
       h2: {type: number, description: "secondary suspension above the bogie centre, m"}
       h3: {type: number, description: "bogie centre above the wheelset centre, m"}
-      Rw0: {$ref: "#/definitions/positive", description: "nominal rolling radius, m"}
+      Rw0: {$ref: "#/definitions/positive", description: "nominal rolling radius, m: the planar model's Hertz constant (Eq. 2); the spatial model's wheels all roll on contact.nominal_rolling_radius (its contact table), which Rw0 must equal there"}
   layer:
     type: object
     additionalProperties: false
@@ -179,7 +179,7 @@ properties:
         description: "spatial angular frequency band [low, high], rad/m, low < high"
       partition: {enum: [uniform, logarithmic], default: logarithmic, description: "sub-interval partition of the band"}
       dx: {$ref: "#/definitions/positive", default: 0.25, description: "sampling step of the stored fields, m"}
-      half_gauge: {$ref: "#/definitions/positive", default: 0.7475, description: "b0 of Eq. (33), m"}
+      half_gauge: {$ref: "#/definitions/positive", default: 0.7475, description: "b0 of Eq. (33), m, for both models: the rails' vertical irregularities are c_z +- c_h b0 with c_h the cross-level angle. The German spectra give the angle, so b0 scales the rails' height difference; the Chinese and FRA spectra give the height difference dh, stored as the angle dh / (2 b0), so the rails' irregularities do not depend on b0 (only the stored cross_level angle does)"}
       modulation:
         type: object
         additionalProperties: false
@@ -291,7 +291,7 @@ properties:
           taper_length: {$ref: "#/definitions/nonnegative", default: 16.0, description: "the section varies linearly from end_section at each support to mid_section at this distance from it, constant beyond (each element takes the section at its centre), m, at most span_length / 2; 16 (half of the 32 m span): linear over each half-span, the only reading of Fig. 9's two sections; 0: prismatic mid section"}
           density: {$ref: "#/definitions/positive", default: 2500.0, description: "girder concrete, kg/m3 (8.89 m2 * 2500 = 22.2 t/m, the girder's own mass in reference/paper-case.yaml)"}
           radius_of_gyration: {$ref: "#/definitions/nonnegative", default: 3.5, description: "of the deck mass beyond the concrete about the girder axis, for the roll inertia, m (3.5: spread evenly over a 12 m deck, 12 / sqrt(12); assumed, not in the paper)"}
-          track_eccentricity: {type: number, default: 2.5, description: "e of Fig. 7 / Table 2: lateral offset of the track centre from the girder axis, m (+y)"}
+          track_eccentricity: {type: number, minimum: -10.0, maximum: 10.0, default: 2.5, description: "e of Fig. 7 / Table 2: lateral offset of the track centre from the girder axis, m (+y), on the deck: within 10 m (a double-track high-speed box girder is 12-13.4 m wide, its tracks at +-2.5 m)"}
           rail_height: {type: number, default: 1.8, description: "h of Fig. 7 / Table 2: rail level above the girder centroid, m"}
           rayleigh_modes: {type: array, items: {type: integer, minimum: 1}, minItems: 2, maxItems: 2, default: [1, 5], description: "the two modes of the bridge alone (numbered from 1 by frequency) that the Rayleigh damping alpha M + beta K gives bridge.damping_ratio; [1, 5]: Table 1's first (pier/beam longitudinal) and fifth (first vertical) mode, the band between gets less"}
           bearing:
@@ -387,10 +387,10 @@ properties:
     properties:
       wheel_profile: {enum: [lma, s1002], default: lma}
       rail_profile: {enum: [chn60, uic60], default: chn60}
-      rail_cant: {type: [number, "null"], minimum: 0, default: null, description: "rail inclination tan(beta) (1:40 = 0.025); null: the rail profile's nominal, chn60 and uic60 0.025 (src/ttbpdem/data/profiles/nominal_geometry.yaml, with sources)"}
-      gauge: {type: [number, "null"], exclusiveMinimum: 0, default: null, description: "track gauge, m; null: the rail profile's nominal, chn60 and uic60 1.435 (nominal_geometry.yaml)"}
+      rail_cant: {type: [number, "null"], minimum: 0, maximum: 0.1, default: null, description: "rail inclination tan(beta), at most 0.1 (1:40 = 0.025, 1:20 = 0.05); null: the rail profile's nominal, chn60 and uic60 0.025 (src/ttbpdem/data/profiles/nominal_geometry.yaml, with sources)"}
+      gauge: {type: [number, "null"], minimum: 1.0, maximum: 1.7, default: null, description: "track gauge, m, in [1.0, 1.7] and wider than back_to_back; the shift range (lateral_shift) must reach the flange contact it gives; null: the rail profile's nominal, chn60 and uic60 1.435 (nominal_geometry.yaml)"}
       back_to_back: {type: [number, "null"], exclusiveMinimum: 0, default: null, description: "wheelset back-to-back (flange-back) distance, m; null: the wheel profile's nominal, lma 1.353 (Chinese wheelsets), s1002 1.360 (the Manchester benchmark; nominal_geometry.yaml)"}
-      nominal_rolling_radius: {$ref: "#/definitions/positive", default: 0.46, description: "m"}
+      nominal_rolling_radius: {type: number, minimum: 0.2, maximum: 0.7, default: 0.46, description: "the wheels' rolling radius at the tape circle, m: of every wheel of the spatial model (its contact table), so the vehicle types' Rw0 must equal it there"}
       gauge_depth: {type: [number, "null"], minimum: 0.005, maximum: 0.030, default: null, description: "depth below the rail top at which the gauge is measured, m; null: the rail profile's standard value, chn60 0.016 (Chinese convention, TB/T 2341 / GB 50090: 16 mm below the rail top), uic60 0.014 (EN 13848-1:2019, 4.2.2)"}
       profile_smoothing: {type: [number, "null"], minimum: 0, maximum: 1.0e-5, default: null, description: "spline representation of the wheel and rail profiles for the contact location (trace line, rolling radius, contact angle, equivalent conicity): RMS residual against the profile points, m, 0 = interpolating; null: each profile's default (ttbpdem.contact.profiles.PROFILE_SMOOTHING), 0 for lma, s1002, chn60 and uic60: their spline then keeps the equivalent conicity of the points (a 1e-6 m smoothing changed it by up to 11 % at 1-3 mm amplitude)"}
       curvature_smoothing: {type: [number, "null"], minimum: 0, maximum: 1.0e-5, default: null, description: "second spline representation of the same profile points for the contact curvatures (Hertz ellipse, Kalker coefficients), evaluated at the contact points of profile_smoothing's spline: RMS residual against the points, m, 0 = interpolating; null: each profile's default at the noise of its file (ttbpdem.contact.profiles.CURVATURE_SMOOTHING): lma 3e-8 (points written to 0.1 um, whose interpolated tread curvature wanders +-2 1/m and a*b*C11 by 5 % rms), chn60 3e-8 (a faded kink at the crown centre), s1002 and uic60 0 (smooth on interpolation)"}
@@ -399,9 +399,9 @@ properties:
         additionalProperties: false
         default: {}
         properties:
-          min: {type: number, minimum: -0.03, default: -0.012, description: "m"}
-          max: {type: number, maximum: 0.03, default: 0.012, description: "m"}
-          step: {$ref: "#/definitions/positive", default: 5.0e-5}
+          min: {type: number, minimum: -0.03, exclusiveMaximum: 0, default: -0.012, description: "m, below 0; with max, reaching each wheel's flange contact (LMA/CHN60 at nominal geometry: 9.75 mm) and the largest conicity amplitude"}
+          max: {type: number, exclusiveMinimum: 0, maximum: 0.03, default: 0.012, description: "m, above 0; see min"}
+          step: {$ref: "#/definitions/positive", default: 5.0e-5, description: "m, dividing max - min into equal steps, at most a quarter of the smallest conicity amplitude"}
       yaw: {type: array, items: {type: number, minimum: -0.05, maximum: 0.05}, minItems: 1, default: [0.0], description: "wheelset yaw angles, rad"}
       hertz_formula: {enum: [paper_lm, conical, worn], default: paper_lm, description: "Hertz constant G of Eq. (2)"}
       young_modulus: {$ref: "#/definitions/positive", default: 2.06e+11}

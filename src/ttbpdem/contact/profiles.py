@@ -645,13 +645,15 @@ def place_pair(
     if wheel.kind != "wheel" or rail.kind != "rail":
         raise ValueError("wheel must be a wheel profile and rail a rail profile")
     if not 0.0 <= rail_cant <= 0.1:
-        raise ValueError(f"rail_cant must be in [0, 0.1], got {rail_cant}")
+        raise ValueError(f"contact.rail_cant must be in [0, 0.1], got {rail_cant}")
     if not 1.0 <= gauge <= 1.7:
-        raise ValueError(f"gauge must be in [1.0, 1.7] m, got {gauge}")
+        raise ValueError(f"contact.gauge must be in [1.0, 1.7] m, got {gauge}")
     if not 0.9 < back_to_back < gauge:
-        raise ValueError(f"back_to_back must be in (0.9, gauge) m, got {back_to_back}")
+        raise ValueError(f"contact.back_to_back = {back_to_back} m must lie in (0.9 m, "
+                         f"contact.gauge = {gauge} m)")
     if not 0.2 <= nominal_radius <= 0.7:
-        raise ValueError(f"nominal_radius must be in [0.2, 0.7] m, got {nominal_radius}")
+        raise ValueError(f"contact.nominal_rolling_radius must be in [0.2, 0.7] m, got "
+                         f"{nominal_radius}")
     depth = gauge_depth_for(rail.name, gauge_depth)
     beta = float(np.arctan(rail_cant))
     # Cant: rotate counter-clockwise in (q, z), so the head faces the track centre.

@@ -23,9 +23,11 @@ from ..storage import annotate
 from .conicity import centre_shift, harmonic_conicity
 from .creep import kalker_coefficients
 from .geometry import (
+    FLANGE_ANGLE_DEG,
     REGIONS,
     SIDES,
     ContactGeometry,
+    flange_contact_shift,
     flange_zone,
     trace_line_contact,
     wheel_contact,
@@ -48,13 +50,68 @@ REGION_FIELDS = ("rolling_radius", "contact_angle", "contact_position_on_rail",
 
 def _shift_grid(spec: Mapping[str, Any]) -> np.ndarray:
     lo, hi, step = float(spec["min"]), float(spec["max"]), float(spec["step"])
-    if not (-0.03 <= lo < hi <= 0.03):
-        raise ValueError(f"lateral_shift min/max must satisfy -0.03 <= min < max <= 0.03 m, "
-                         f"got {lo}, {hi}")
-    if not 0 < step <= hi - lo:
-        raise ValueError(f"lateral_shift step must be in (0, max - min] m, got {step}")
-    n = int(round((hi - lo) / step)) + 1
-    return np.round(np.linspace(lo, hi, n), 12)
+    if not (-0.03 <= lo < 0.0 < hi <= 0.03):
+        raise ValueError(f"contact.lateral_shift: min ({lo}) and max ({hi}) must satisfy "
+                         f"-0.03 <= min < 0 < max <= 0.03 m (the centred wheelset is tabulated)")
+    n = (hi - lo) / step if step > 0 else 0.0
+    if not (n >= 2 and abs(n - round(n)) <= 1e-6 * n):
+        raise ValueError(f"contact.lateral_shift.step = {step} m must divide max - min = "
+                         f"{hi - lo:.6g} m into at least 2 equal steps (the table's uniform "
+                         f"grid)")
+    return np.round(np.linspace(lo, hi, int(round(n)) + 1), 12)
+
+
+def _check_amplitudes(shifts: np.ndarray, amplitudes: np.ndarray) -> None:
+    """The conicity amplitudes within the tabulated shifts, each resolved by 4 steps."""
+    reach, step = min(-shifts[0], shifts[-1]), shifts[1] - shifts[0]
+    if amplitudes.size == 0 or np.any(amplitudes > reach + 1e-12):
+        raise ValueError(f"contact.conicity_amplitudes {amplitudes.tolist()} m must lie within "
+                         f"the tabulated shift, min(-contact.lateral_shift.min, max) = "
+                         f"{reach:.6g} m: widen lateral_shift or drop the larger amplitudes")
+    if np.any(amplitudes < 4 * step - 1e-12):
+        raise ValueError(f"contact.lateral_shift.step = {step:.6g} m must be at most a quarter "
+                         f"of the smallest contact.conicity_amplitudes "
+                         f"({amplitudes.min():.6g} m), so that it is resolved")
+
+
+def _check_flange_reach(pair: PlacedPair, shifts: np.ndarray) -> None:
+    """The tabulated shifts reach each wheel's flange contact, so a run's wheelset stays
+    within the table up to the flange (:func:`~ttbpdem.contact.geometry.flange_contact_shift`)."""
+    for side, key, sign in (("left", "max", 1.0), ("right", "min", -1.0)):
+        flange = flange_contact_shift(pair, side)
+        if flange is None:
+            raise ValueError(f"contact: the {side} wheel does not reach its flange within "
+                             f"0.03 m of wheelset shift (contact.gauge against "
+                             f"contact.back_to_back: the wheelset would drop between the rails)")
+        edge = shifts[-1] if sign > 0 else shifts[0]
+        if sign * edge < flange:
+            raise ValueError(f"contact.lateral_shift.{key} = {edge:.6g} m must reach the "
+                             f"{side} wheel's flange contact at {sign * flange * 1e3:+.2f} mm "
+                             f"shift (contact angle {FLANGE_ANGLE_DEG:.0f} degrees) for this "
+                             f"profile pair and geometry")
+
+
+def check_section(section: Mapping[str, Any]) -> None:
+    """Check the ``contact`` config section as :func:`contact_table` would use it, without
+    tabulating: the table settings, the profile pair's placement (gauge, back-to-back,
+    cant) and the shift range against the conicity amplitudes and the flange.
+
+    Raises
+    ------
+    ValueError
+        Naming the key, its value and what is allowed.
+    """
+    _checked(section)
+
+
+def _checked(section: Mapping[str, Any]) -> tuple[dict[str, Any], PlacedPair]:
+    settings = _settings(section)
+    _check_amplitudes(settings["shifts"], settings["amplitudes"])
+    pair = pair_from_config(
+        {**section, "nominal_radius": section.get("nominal_rolling_radius", 0.46)}
+    )
+    _check_flange_reach(pair, settings["shifts"])
+    return settings, pair
 
 
 def side_quantities(pair: PlacedPair, geo: ContactGeometry) -> dict[str, np.ndarray]:
@@ -264,11 +321,8 @@ def contact_table(section: Mapping[str, Any]) -> xr.Dataset:
         Dimensions ``lateral_shift``, ``yaw``, ``side`` (left, right) and
         ``amplitude``; see the variables' ``long_name`` attributes.
     """
-    settings = _settings(section)
+    settings, pair = _checked(section)
     shifts, yaws = settings["shifts"], settings["yaws"]
-    pair = pair_from_config(
-        {**section, "nominal_radius": section.get("nominal_rolling_radius", 0.46)}
-    )
     per_yaw, jumps = _per_yaw(pair, shifts, yaws, settings)
     wheels = wheel_regions(pair, shifts, settings["formula"], settings["young"],
                            settings["poisson"], settings["kalker_nu"])
@@ -286,17 +340,19 @@ def _settings(section: Mapping[str, Any]) -> dict[str, Any]:
                                                         "step": 5e-5}))
     yaws = np.asarray(section.get("yaw", [0.0]), dtype=float).ravel()
     if yaws.size == 0 or np.any(np.abs(yaws) > 0.05):
-        raise ValueError("yaw must be a non-empty list of angles within [-0.05, 0.05] rad")
+        raise ValueError("contact.yaw must be a non-empty list of angles within "
+                         "[-0.05, 0.05] rad")
     formula = section.get("hertz_formula", "paper_lm")
     if formula not in HERTZ_FORMULAS:
-        raise ValueError(f"hertz_formula must be one of {sorted(HERTZ_FORMULAS)}, got {formula!r}")
+        raise ValueError(f"contact.hertz_formula must be one of {sorted(HERTZ_FORMULAS)}, "
+                         f"got {formula!r}")
     two_point_gap = float(section.get("two_point_gap", TWO_POINT_GAP))
     if not 0 <= two_point_gap <= 1e-3:
-        raise ValueError(f"two_point_gap must be in [0, 1e-3] m, got {two_point_gap}")
+        raise ValueError(f"contact.two_point_gap must be in [0, 1e-3] m, got {two_point_gap}")
     saturation = section.get("saturation", {"enabled": False, "friction": 0.3})
     friction = float(saturation.get("friction", 0.3))
     if not 0 < friction <= 1:
-        raise ValueError(f"saturation.friction must be in (0, 1], got {friction}")
+        raise ValueError(f"contact.saturation.friction must be in (0, 1], got {friction}")
     return {"shifts": shifts, "yaws": yaws, "formula": formula,
             "young": float(section.get("young_modulus", 2.06e11)),
             "poisson": float(section.get("poisson_ratio", 0.3)),

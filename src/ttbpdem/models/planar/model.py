@@ -89,10 +89,18 @@ class Model(RunModel):
 
 def check_config(config: Mapping[str, Any]) -> list[str]:
     """Every parameter constraint of the model, as messages naming the key (empty: ok):
-    the simulation settings, the girders, the track on the bridge (two rails lumped)
-    and the vehicles."""
+    the simulation settings, the girders, the track on the bridge (two rails lumped),
+    the vehicles, and no 3D bridge (``bridge.spatial`` is the spatial model's)."""
     track = config["track"]
     return collect([lambda: simulation_settings(config),
                     lambda: girder_model(config["bridge"], bridge_track_mass(track)),
                     lambda: section_stack(track, "bridge", n_rails=2),
-                    lambda: train_vehicles(config)])
+                    lambda: train_vehicles(config),
+                    lambda: _no_spatial_bridge(config["bridge"])])
+
+
+def _no_spatial_bridge(bridge: Mapping[str, Any]) -> None:
+    if bridge["spatial"]["enabled"]:
+        raise ValueError("bridge.spatial.enabled: the planar model has no 3D bridge (its "
+                         "girders are Euler-Bernoulli beams); set simulation.model: spatial, "
+                         "or bridge.spatial.enabled: false")

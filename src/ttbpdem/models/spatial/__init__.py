@@ -46,7 +46,8 @@ import numpy as np
 import xarray as xr
 
 from ttbpdem.bridge import girder_model
-from ttbpdem.bridge3d import deck_named_modes
+from ttbpdem.bridge3d import check_parameters, deck_named_modes
+from ttbpdem.contact.table import check_section
 from ttbpdem.models import TrainTrackModel, collect, simulation_settings
 from ttbpdem.track import bridge_track_mass, section_stack
 from ttbpdem.vehicle import train_vehicles
@@ -69,13 +70,41 @@ USES_CONTACT_TABLE = True
 
 
 def check_config(config: Mapping[str, Any]) -> list[str]:
-    """Every parameter constraint of the model, as messages naming the key (empty: ok)."""
-    return collect([
-        lambda: simulation_settings(config),
-        lambda: girder_model(config["bridge"], bridge_track_mass(config["track"])),
-        lambda: section_stack(config["track"], "bridge", n_rails=1),
-        lambda: train_vehicles(config),
-    ])
+    """Every parameter constraint of the model, as messages naming the key (empty: ok):
+    the simulation settings, the girders or the 3D bridge, the track on the bridge (each
+    rail its own), the vehicles, the contact section (the contact table's settings, the
+    pair's placement, the shift range against the amplitudes and the flange), the
+    lateral ramp within the approach and the wheels' radius that of the contact table."""
+    track_mass = bridge_track_mass(config["track"])
+    checks = [lambda: simulation_settings(config),
+              lambda: girder_model(config["bridge"], track_mass),
+              lambda: section_stack(config["track"], "bridge", n_rails=1),
+              lambda: train_vehicles(config),
+              lambda: check_section(config["contact"]),
+              lambda: _check_ramp(config["simulation"]),
+              lambda: _check_wheel_radius(config)]
+    if config["bridge"]["spatial"]["enabled"]:
+        checks.append(lambda: check_parameters(config["bridge"], track_mass))
+    return collect(checks)
+
+
+def _check_ramp(sim: Mapping[str, Any]) -> None:
+    ramp, approach = float(sim["lateral_ramp"]), float(sim["start_before_bridge"])
+    if ramp > approach:
+        raise ValueError(f"simulation.lateral_ramp = {ramp} m must be at most "
+                         f"simulation.start_before_bridge = {approach} m: the lateral "
+                         f"irregularities would still fade in on the bridge")
+
+
+def _check_wheel_radius(config: Mapping[str, Any]) -> None:
+    radius = float(config["contact"]["nominal_rolling_radius"])
+    types = config["train"]["vehicle_types"]
+    wrong = {name: types[name]["Rw0"] for name in sorted(set(config["train"]["composition"]))
+             if abs(float(types[name]["Rw0"]) - radius) > 1e-9}
+    if wrong:
+        raise ValueError(f"train.vehicle_types.<type>.Rw0 {wrong} must equal "
+                         f"contact.nominal_rolling_radius = {radius} m: the spatial model's "
+                         f"wheels all roll on the contact table's radius")
 
 
 class SpatialModel(TrainTrackModel):
