@@ -384,6 +384,7 @@ properties:
     type: object
     additionalProperties: false
     default: {}
+    description: "the wheel/rail contact: the spatial model reads every key (its contact table, stage contact_table); the planar model only hertz_formula (the Hertz constant of its wheels, of radius Rw0)"
     properties:
       wheel_profile: {enum: [lma, s1002], default: lma}
       rail_profile: {enum: [chn60, uic60], default: chn60}
