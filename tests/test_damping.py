@@ -165,7 +165,8 @@ def test_free_decay_after_the_train_has_left_has_the_configured_damping(name,
         "train": {"composition": ["tractor"]}, "bridge": {"n_spans": 1, **spatial},
         "track": {"margin": 10.0}, "responses": {"carbody3_displacement": None,
                                                 "carbody4_acceleration": None},
-        "simulation": {"model": kind, "start_before_bridge": 10.0, "exit_margin": 100.0}})
+        "simulation": {"model": kind, "start_before_bridge": 10.0, "lateral_ramp": 10.0,
+                       "exit_margin": 100.0}})
     out = get(kind).simulate(build(config, default_contact_table), None, None)
     sim = config["simulation"]
     exit_time = (sim["start_before_bridge"] + config["bridge"]["span_length"]

@@ -25,7 +25,8 @@ from ttbpdem.models.spatial.structures import system
 from ttbpdem.models.spatial.table import N_STATE, WheelState
 
 ONE_CAR = {"train": {"composition": ["tractor"]}, "bridge": {"n_spans": 1},
-           "track": {"margin": 10.0}, "simulation": {"start_before_bridge": 10.0},
+           "track": {"margin": 10.0},
+           "simulation": {"start_before_bridge": 10.0, "lateral_ramp": 10.0},
            "responses": {"carbody3_displacement": None, "carbody4_acceleration": None}}
 #: A stiff, undamped track: the rigid track of the stability checks.
 STIFF_TRACK = {"fastener": {"stiffness": 1e10, "damping": 0.0, "lateral_stiffness": 1e10,
