@@ -1,7 +1,9 @@
 """Atomic netCDF writes with CF attributes and provenance."""
 
 import hashlib
+import re
 import shutil
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -10,15 +12,23 @@ import xarray as xr
 import ttbpdem
 from ttbpdem.config import load_config
 from ttbpdem.stages import run_stage
+from ttbpdem.stages.runner import _input_config_hash
 from ttbpdem.storage import (
     BatchMismatchError,
     UnreadableFileError,
+    _reading,
     annotate,
     check_batch_points,
     open_batches,
+    read_attributes,
     read_dataset,
     write_dataset,
 )
+
+
+def _e(path):
+    """``path`` as a regular expression matching it."""
+    return re.escape(str(path))
 
 
 def _ds():
@@ -87,33 +97,99 @@ def test_batches_tile_their_sample_set(batches):
 
 def test_batch_overwritten_by_a_copy_of_another_is_refused_by_name(batches):
     shutil.copy(batches[0], batches[1])
-    with pytest.raises(BatchMismatchError, match=r"batch-0001\.nc holds batch 0, not batch 1"):
+    with pytest.raises(BatchMismatchError, match=rf"batch-0001\.nc holds batch 0, not batch 1 "
+                                                 rf".*: `snakemake --forcerun {_e(batches[1])}` "):
         open_batches(batches)
 
 
 def test_batches_that_repeat_skip_or_miss_points_are_refused():
     names = ["batch-0000.nc", "batch-0001.nc"]
+    both = r"re-create them .*: `snakemake --forcerun batch-000\d\.nc batch-000\d\.nc` "
     with pytest.raises(BatchMismatchError, match=r"batch-0001\.nc holds points 2-4.*overlaps "
-                                                 r"batch-0000\.nc"):
+                                                 r"batch-0000\.nc: " + both):
         check_batch_points(names, [np.arange(3), np.arange(2, 5)], [None, None])
-    with pytest.raises(BatchMismatchError, match="leaves points from 3 out"):
+    with pytest.raises(BatchMismatchError, match="leaves points from 3 out: " + both):
         check_batch_points(names, [np.arange(3), np.arange(4, 6)], [0, 1])
-    with pytest.raises(BatchMismatchError, match=r"batch-0000\.nc: its points are not unique"):
+    with pytest.raises(BatchMismatchError, match=r"batch-0000\.nc: its points are not unique.*: "
+                                                 r"re-create it .*--forcerun batch-0000\.nc` "):
         check_batch_points(names, [np.array([0, 1, 1]), np.arange(3, 6)], [0, 1])
-    with pytest.raises(BatchMismatchError, match="sample set has 7 points"):
+    with pytest.raises(BatchMismatchError, match="sample set has 7 points.*: " + both):
         check_batch_points(names, [np.arange(3), np.arange(3, 6)], [0, 1], n_points=7)
 
 
-def test_truncated_file_named_with_the_rule_to_rerun(batches, tmp_path):
+def test_truncated_file_named_with_the_command_that_re_creates_it(batches, tmp_path):
     data = batches[2].read_bytes()
     batches[2].write_bytes(data[:len(data) // 2])
-    with pytest.raises(UnreadableFileError, match=r"batch-0002\.nc: unreadable netCDF file.*"
-                                                  r"snakemake --forcerun simulate"):
+    with pytest.raises(UnreadableFileError, match=rf"{_e(batches[2])}: unreadable netCDF file.*"
+                                                  rf"rule simulate.*`snakemake --forcerun "
+                                                  rf"{_e(batches[2])}` with the other options"):
         open_batches(batches)
     points = write_dataset(_ds(), tmp_path / "points.nc")
     points.write_bytes(points.read_bytes()[:100])
-    with pytest.raises(UnreadableFileError, match=r"points\.nc.*--forcerun points`"):
+    with pytest.raises(UnreadableFileError, match=rf"rule points.*--forcerun {_e(points)}`"):
         read_dataset(points)
+
+
+def _flip_data(path):
+    """Invert 64 bytes in the middle of a file: in the compressed data of a variable
+    that fills most of it, so the header reads and the data do not."""
+    data = bytearray(path.read_bytes())
+    mid = len(data) // 2
+    data[mid:mid + 64] = bytes(b ^ 0xFF for b in data[mid:mid + 64])
+    path.write_bytes(data)
+    return path
+
+
+def _large(seed=0):
+    noise = np.random.default_rng(seed).standard_normal(20000)
+    return xr.Dataset({"a": ("x", noise, {"units": "m", "long_name": "noise"})},
+                      attrs={"config_hash": "0123456789abcdef", "wall_time_s": 1.0})
+
+
+def test_flipped_bytes_in_the_data_named_with_the_file(tmp_path):
+    # the header reads, the data do not: netCDF4 raises RuntimeError('NetCDF: HDF error'),
+    # which names no file
+    path = _flip_data(write_dataset(_large(), tmp_path / "pdem" / "span1_deflection.nc"))
+    assert read_attributes(path)["config_hash"] == "0123456789abcdef"
+    with pytest.raises(UnreadableFileError, match=rf"{_e(path)}: unreadable netCDF file \(NetCDF: "
+                                                  rf"HDF error\).*rule pdem.*--forcerun {_e(path)}`"
+                       ) as err:
+        read_dataset(path)
+    assert isinstance(err.value.__cause__, RuntimeError)
+
+
+def test_only_the_netcdf_library_s_errors_count_as_damage(tmp_path):
+    path = tmp_path / "points.nc"
+    for damage in (RuntimeError("NetCDF: HDF error"), OSError(-101, "NetCDF: HDF error"),
+                   AttributeError("NetCDF: Can't open HDF5 attribute")):
+        with pytest.raises(UnreadableFileError, match="points.nc: unreadable"), _reading(path):
+            raise damage
+    for other in (RuntimeError("no netCDF"), AttributeError("'Dataset' has no 'x'"),
+                  FileNotFoundError(2, "No such file or directory"), KeyError("a")):
+        with pytest.raises(type(other)) as err, _reading(path):
+            raise other
+        assert err.value is other
+    with pytest.raises(FileNotFoundError):
+        read_dataset(path)
+
+
+def test_a_damaged_header_named_while_hashing_the_inputs(tmp_path):
+    path = write_dataset(_large(), tmp_path / "samples" / "mcm" / "batch-0000.nc")
+    assert _input_config_hash(str(path)) == "0123456789abcdef"
+    path.write_bytes(path.read_bytes()[:2000])
+    with pytest.raises(UnreadableFileError, match=rf"{_e(path)}: .*--forcerun {_e(path)}`"):
+        _input_config_hash(str(path))
+
+
+def test_compare_names_the_damaged_one_of_its_inputs(tmp_path):
+    config = load_config()
+    inputs = {kind: [str(write_dataset(_large(k), tmp_path / kind / f"{name}.nc"))
+                     for k, name in enumerate(config["responses"])] for kind in ("pdem", "mcm")}
+    damaged = _flip_data(Path(inputs["mcm"][2]))
+    with pytest.raises(UnreadableFileError, match=rf"^{_e(damaged)}: unreadable.*--forcerun "
+                                                  rf"{_e(damaged)}`"):
+        run_stage("compare", config, inputs, {"netcdf": str(tmp_path / "comparison.nc"),
+                                              "csv": str(tmp_path / "comparison.csv")})
 
 
 @pytest.mark.parametrize("stage", ["pdem", "mcm"])

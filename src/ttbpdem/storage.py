@@ -13,6 +13,7 @@ import hashlib
 import json
 import os
 import re
+import shlex
 from collections.abc import Iterator, Mapping, Sequence
 from contextlib import contextmanager
 from pathlib import Path
@@ -144,7 +145,7 @@ _BATCH_NAME = re.compile(r"batch-(\d+)\.nc$")
 
 class UnreadableFileError(OSError):
     """A netCDF file that cannot be read (truncated or corrupt); the message names it
-    and the rule to re-run."""
+    and the command that re-creates it (:func:`repair_command`)."""
 
 
 class BatchMismatchError(ValueError):
@@ -177,25 +178,72 @@ def producing_rule(path: str | os.PathLike[str]) -> str | None:
     return _RULE_OF_FILE.get(path.name, _RULE_OF_FOLDER.get(path.parent.name))
 
 
-def _unreadable(path: str | os.PathLike[str], err: Exception) -> UnreadableFileError:
+def repair_command(paths: Sequence[str | os.PathLike[str]]) -> str:
+    """How to re-create results files and everything made from them, as a message says it.
+
+    Deleting a file does not do it: while the files made from it exist, Snakemake has
+    nothing to do. ``snakemake --forcerun PATH ...`` re-creates each ``PATH`` and re-runs
+    its consumers, given the options and targets of the run it repairs.
+
+    Parameters
+    ----------
+    paths : sequence of path
+        The files, as the rules name them (the stage's input paths).
+
+    Returns
+    -------
+    str
+        The command in backquotes, then which options to add.
+    """
+    files = " ".join(shlex.quote(str(p)) for p in paths)
+    return (f"`snakemake --forcerun {files}` with the other options and targets of the "
+            f"run that stopped (the same --configfile files)")
+
+
+def _unreadable(path: str | os.PathLike[str], err: BaseException) -> UnreadableFileError:
     rule = producing_rule(path)
-    rerun = (f"re-run its rule with `snakemake --forcerun {rule}`" if rule
-             else "re-create it")
+    repair = (f"re-create it (rule {rule}) and what was made from it: "
+              f"{repair_command([path])}" if rule else "re-create it")
     return UnreadableFileError(
         f"{path}: unreadable netCDF file ({err}); it is truncated or corrupt (a copy "
-        f"or a write from outside the workflow?): delete it, so that Snakemake makes it "
-        f"again, or {rerun}")
+        f"or a write from outside the workflow?): {repair}")
+
+
+def _is_damage(err: BaseException) -> bool:
+    """Whether ``err`` is the netCDF library's answer to a damaged file.
+
+    netCDF4 raises ``OSError`` (opening), ``RuntimeError`` (reading data) or
+    ``AttributeError`` (reading an attribute), each with the library's message, which
+    starts with ``NetCDF:`` (``NetCDF: HDF error``, ``NetCDF: Unknown file format``);
+    bit flips and truncations of the pipeline's files gave no other. Any other error,
+    a missing file included, is not damage.
+    """
+    text = err.strerror if isinstance(err, OSError) and err.strerror else str(err)
+    return text.startswith("NetCDF:")
 
 
 @contextmanager
 def _reading(path: str | os.PathLike[str]) -> Iterator[None]:
-    """Turn the engine's error on an unreadable file into one that names the file."""
+    """Turn the engine's error on a damaged file into one that names the file and its
+    repair (:class:`UnreadableFileError`)."""
     try:
         yield
-    except OSError as err:
-        if isinstance(err, (UnreadableFileError, FileNotFoundError)):
+    except (OSError, RuntimeError, AttributeError) as err:
+        if not _is_damage(err):
             raise
         raise _unreadable(path, err) from err
+
+
+def read_attributes(path: str | os.PathLike[str]) -> dict[str, Any]:
+    """The global attributes of a netCDF file (its header only).
+
+    Raises
+    ------
+    UnreadableFileError
+        If the file is truncated or corrupt (naming it and its repair).
+    """
+    with _reading(path), xr.open_dataset(path, engine=ENGINE) as ds:
+        return dict(ds.attrs)
 
 
 def read_dataset(path: str | os.PathLike[str]) -> xr.Dataset:
@@ -204,7 +252,7 @@ def read_dataset(path: str | os.PathLike[str]) -> xr.Dataset:
     Raises
     ------
     UnreadableFileError
-        If the file is truncated or corrupt (naming it and the rule that writes it).
+        If the file is truncated or corrupt (naming it and its repair).
     """
     with _reading(path), xr.open_dataset(path, engine=ENGINE) as ds:
         return ds.load()
@@ -230,35 +278,39 @@ def check_batch_points(names: Sequence[str], points: Sequence[np.ndarray],
     BatchMismatchError
         If a file repeats or skips a point, holds another batch than its name says
         (a copy of another batch file), overlaps or leaves a gap to its predecessor, or
-        the files hold another number of points than the sample set; it names the files.
+        the files hold another number of points than the sample set; it names the files
+        and the command that re-creates the wrong ones (:func:`repair_command`).
     """
-    fix = "delete the wrong files (Snakemake then simulates them again)"
     start = 0
     for k, (name, pts, batch) in enumerate(zip(names, points, batches, strict=True)):
         pts = np.asarray(pts)
         match = _BATCH_NAME.search(name)
         number = int(match[1]) if match else k
         if batch is not None and batch != number:
-            raise BatchMismatchError(
-                f"{name} holds batch {batch}, not batch {number} (a copy of batch "
-                f"{batch}'s file?): {fix}")
+            raise _mismatch(f"{name} holds batch {batch}, not batch {number} (a copy of "
+                            f"batch {batch}'s file?)", [name])
         if pts.size == 0 or np.any(np.diff(pts) != 1):
-            raise BatchMismatchError(
-                f"{name}: its points are not unique and contiguous "
-                f"({_ranges(pts)}): {fix}")
+            raise _mismatch(f"{name}: its points are not unique and contiguous "
+                            f"({_ranges(pts)})", [name])
         if pts[0] != start:
             other = [n for n, p in zip(names, points, strict=True)
                      if n != name and np.isin(pts, p).any()]
             what = f"overlaps {', '.join(other)}" if other else f"leaves points from {start} out"
-            raise BatchMismatchError(
-                f"{name} holds points {_ranges(pts)}, expected to start at {start}: it "
-                f"{what}: {fix}")
+            raise _mismatch(f"{name} holds points {_ranges(pts)}, expected to start at "
+                            f"{start}: it {what}", [*names[max(k - 1, 0):k], name, *other])
         start = int(pts[-1]) + 1
     if n_points is not None and start != n_points:
-        raise BatchMismatchError(
-            f"the batch files {names[0]} .. {names[-1]} hold points 0-{start - 1}, but the "
-            f"sample set has {n_points} points (files of another sample set or config?): "
-            f"{fix}")
+        raise _mismatch(f"the batch files {names[0]} .. {names[-1]} hold points "
+                        f"0-{start - 1}, but the sample set has {n_points} points (files of "
+                        f"another sample set or config?)", names)
+
+
+def _mismatch(what: str, wrong: Sequence[str]) -> BatchMismatchError:
+    """The error naming what is wrong and the command that re-creates the files ``wrong``."""
+    wrong = list(dict.fromkeys(wrong))
+    them = "it" if len(wrong) == 1 else "them"
+    return BatchMismatchError(f"{what}: re-create {them} and what was made from {them}: "
+                              f"{repair_command(wrong)}")
 
 
 def _ranges(points: np.ndarray) -> str:
@@ -308,7 +360,8 @@ def open_batches(paths: Sequence[str | os.PathLike[str]], n_points: int | None =
             engine=ENGINE,
         ) as ds:
             return ds.load()
-    except OSError:  # a file whose header reads but whose data do not
-        for name in names:
-            read_dataset(name)  # raises UnreadableFileError naming the file
+    except (OSError, RuntimeError, AttributeError) as err:
+        if _is_damage(err):  # a file whose header reads but whose data do not: which one?
+            for name in names:
+                read_dataset(name)  # raises UnreadableFileError naming the file
         raise

@@ -17,7 +17,7 @@ from typing import Any
 import pandas as pd
 import xarray as xr
 
-from ..storage import ENGINE, open_batches, read_dataset, write_csv, write_dataset
+from ..storage import open_batches, read_attributes, read_dataset, write_csv, write_dataset
 
 
 def input_paths(value: str | Iterable[str]) -> list[str]:
@@ -70,11 +70,7 @@ class Job:
 
 def batch_wall_time(paths: Sequence[str]) -> float:
     """Total simulation wall time of a set of batch files (their ``wall_time_s``), s."""
-    total = 0.0
-    for path in paths:
-        with xr.open_dataset(path, engine=ENGINE) as ds:
-            total += float(ds.attrs["wall_time_s"])
-    return total
+    return sum((float(read_attributes(path)["wall_time_s"]) for path in paths), 0.0)
 
 
 def sample_batches(config: Mapping[str, Any], sampleset: str,

@@ -11,21 +11,24 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-import xarray as xr
-
 from .. import __version__
 from ..provenance import git_commit
-from ..storage import ENGINE, config_hash
+from ..storage import config_hash, read_attributes
 from .jobs import Job, input_paths
 from .params import adapter, stage_code, stage_config, stage_params
 
 
 def _input_config_hash(path: str) -> str:
-    """The ``config_hash`` of an input file (``"none"`` for a file that has none)."""
+    """The ``config_hash`` of an input file (``"none"`` for a file that has none).
+
+    Raises
+    ------
+    UnreadableFileError
+        If the netCDF file is truncated or corrupt (naming it and its repair).
+    """
     if not path.endswith(".nc"):
         return "none"
-    with xr.open_dataset(path, engine=ENGINE) as ds:
-        return str(ds.attrs.get("config_hash", "none"))
+    return str(read_attributes(path).get("config_hash", "none"))
 
 
 def provenance(name: str, params: Mapping[str, Any], inputs: Mapping[str, Any]
