@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import functools
+import shutil
+import subprocess
 
 import numpy as np
 import pandas as pd
@@ -126,3 +128,54 @@ def test_a_failed_stage_leaves_its_traceback_in_the_log(config, tmp_path):
     text = log.read_text()
     assert "Traceback (most recent call last)" in text
     assert str(missing) in text
+
+
+@pytest.fixture
+def fresh_code_hashes():
+    """Code hashes computed afresh in the test and after it (they are cached)."""
+    provenance.code_hash.cache_clear()
+    yield
+    provenance.code_hash.cache_clear()
+
+
+def test_a_changed_or_new_data_file_changes_the_hash_of_the_stages_that_read_it(
+        tmp_path, monkeypatch, fresh_code_hashes):
+    data = tmp_path / "data"
+    shutil.copytree(provenance.DATA_ROOT, data)
+    monkeypatch.setattr(provenance, "DATA_ROOT", data)
+    names = ("contact_table", "simulate", "points", "pdem")
+
+    def hashes():
+        provenance.code_hash.cache_clear()
+        return {name: stages.stage_code(name) for name in names}
+
+    before = hashes()
+    kalker = data / "kalker_coefficients.csv"
+    kalker.write_text(kalker.read_text().replace("0.", "0.0", 1))
+    edited = hashes()
+    (data / "profiles" / "new_rail.csv").write_text("# source: a test\ny_mm,z_mm\n0,0\n")
+    added = hashes()
+    for name in ("contact_table", "simulate"):
+        assert len({before[name], edited[name], added[name]}) == 3
+    for name in ("points", "pdem"):
+        assert before[name] == edited[name] == added[name]
+
+
+def _git(repo, *args):
+    subprocess.run(["git", "-C", str(repo), "-c", "user.name=t", "-c", "user.email=t@t",
+                    *args], check=True, capture_output=True)
+
+
+def test_git_commit_marks_a_tree_that_differs_from_head_dirty(tmp_path):
+    _git(tmp_path, "init", "-q")
+    (tmp_path / "a.py").write_text("x = 1\n")
+    _git(tmp_path, "add", "a.py")
+    _git(tmp_path, "commit", "-q", "-m", "a")
+    head = subprocess.run(["git", "-C", str(tmp_path), "rev-parse", "HEAD"], check=True,
+                          capture_output=True, text=True).stdout.strip()
+    (tmp_path / "untracked.txt").write_text("not in the tree")
+    assert provenance.git_commit(tmp_path) == head
+    (tmp_path / "a.py").write_text("x = 2\n")
+    assert provenance.git_commit(tmp_path) == f"{head}-dirty"
+    _git(tmp_path, "add", "a.py")          # staged but not committed: still not HEAD
+    assert provenance.git_commit(tmp_path) == f"{head}-dirty"

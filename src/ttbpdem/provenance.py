@@ -27,6 +27,8 @@ from . import __version__
 PACKAGE = __name__.partition(".")[0]
 #: Folder of the package's sources.
 SOURCE_ROOT = Path(__file__).resolve().parent
+#: Folder of the package's shipped data files (profiles, Hertz and Kalker tables).
+DATA_ROOT = SOURCE_ROOT / "data"
 
 
 def module_file(name: str) -> Path:
@@ -182,10 +184,25 @@ def function_code(module: str, name: str) -> tuple[list[str], list[str]]:
     return sources, import_closure(used)
 
 
+def reads_data(name: str) -> bool:
+    """Whether module ``name`` reads the package's data folder: a string in its code
+    names the folder (``"data"``, or a path in it such as ``"data/profiles"``)."""
+    folder = DATA_ROOT.name
+    return any(isinstance(node, ast.Constant) and isinstance(node.value, str)
+               and (node.value == folder or node.value.startswith(f"{folder}/"))
+               for node in ast.walk(_tree(name)))
+
+
+def data_files() -> list[Path]:
+    """Every file under the package's data folder, sorted."""
+    return sorted(p for p in DATA_ROOT.rglob("*") if p.is_file())
+
+
 @functools.cache
 def code_hash(module: str, name: str) -> str:
     """Short SHA-256 of the package version and the code calling ``module.name`` runs
-    (:func:`function_code`): 16 hexadecimal digits."""
+    (:func:`function_code`), and of every data file when a module of that code reads
+    the data folder (:func:`reads_data`): 16 hexadecimal digits."""
     sources, modules = function_code(module, name)
     digest = hashlib.sha256(__version__.encode())
     for text in sources:
@@ -193,16 +210,30 @@ def code_hash(module: str, name: str) -> str:
     for mod in modules:
         digest.update(mod.encode())
         digest.update(module_file(mod).read_bytes())
+    if any(reads_data(mod) for mod in modules):
+        for path in data_files():
+            digest.update(path.relative_to(DATA_ROOT).as_posix().encode())
+            digest.update(path.read_bytes())
     return digest.hexdigest()[:16]
 
 
 def git_commit(path: str | Path = SOURCE_ROOT) -> str:
-    """Commit checked out in the git working tree holding ``path``, or ``"unknown"``
-    (not in a checkout, or no git)."""
-    try:
-        result = subprocess.run(["git", "-C", str(path), "rev-parse", "HEAD"],
-                                capture_output=True, text=True, timeout=10, check=False)
-    except (OSError, subprocess.SubprocessError):
+    """Commit checked out in the git working tree holding ``path``, with ``-dirty``
+    appended when a tracked file differs from it, as ``git describe --dirty`` marks it
+    (untracked files do not count; nor can git tell), or ``"unknown"`` (not in a
+    checkout, or no git)."""
+    commit = _git(path, "rev-parse", "HEAD")
+    if not commit:
         return "unknown"
-    commit = result.stdout.strip()
-    return commit if result.returncode == 0 and commit else "unknown"
+    changes = _git(path, "status", "--porcelain", "--untracked-files=no")
+    return commit if changes == "" else f"{commit}-dirty"
+
+
+def _git(path: str | Path, *args: str) -> str | None:
+    """The stripped output of ``git -C path ARGS``, or None when it fails."""
+    try:
+        result = subprocess.run(["git", "-C", str(path), *args], capture_output=True,
+                                text=True, timeout=10, check=False)
+    except (OSError, subprocess.SubprocessError):
+        return None
+    return result.stdout.strip() if result.returncode == 0 else None
