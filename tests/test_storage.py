@@ -98,20 +98,20 @@ def test_batches_tile_their_sample_set(batches):
 def test_batch_overwritten_by_a_copy_of_another_is_refused_by_name(batches):
     shutil.copy(batches[0], batches[1])
     with pytest.raises(BatchMismatchError, match=rf"batch-0001\.nc holds batch 0, not batch 1 "
-                                                 rf".*: `snakemake --forcerun {_e(batches[1])}` "):
+                                                 rf".*`--forcerun {_e(batches[1])}` added"):
         open_batches(batches)
 
 
 def test_batches_that_repeat_skip_or_miss_points_are_refused():
     names = ["batch-0000.nc", "batch-0001.nc"]
-    both = r"re-create them .*: `snakemake --forcerun batch-000\d\.nc batch-000\d\.nc` "
+    both = r"re-create them .*: run .* `--forcerun batch-000\d\.nc batch-000\d\.nc` added"
     with pytest.raises(BatchMismatchError, match=r"batch-0001\.nc holds points 2-4.*overlaps "
                                                  r"batch-0000\.nc: " + both):
         check_batch_points(names, [np.arange(3), np.arange(2, 5)], [None, None])
     with pytest.raises(BatchMismatchError, match="leaves points from 3 out: " + both):
         check_batch_points(names, [np.arange(3), np.arange(4, 6)], [0, 1])
     with pytest.raises(BatchMismatchError, match=r"batch-0000\.nc: its points are not unique.*: "
-                                                 r"re-create it .*--forcerun batch-0000\.nc` "):
+                                                 r"re-create it .*--forcerun batch-0000\.nc`"):
         check_batch_points(names, [np.array([0, 1, 1]), np.arange(3, 6)], [0, 1])
     with pytest.raises(BatchMismatchError, match="sample set has 7 points.*: " + both):
         check_batch_points(names, [np.arange(3), np.arange(3, 6)], [0, 1], n_points=7)
@@ -121,8 +121,9 @@ def test_truncated_file_named_with_the_command_that_re_creates_it(batches, tmp_p
     data = batches[2].read_bytes()
     batches[2].write_bytes(data[:len(data) // 2])
     with pytest.raises(UnreadableFileError, match=rf"{_e(batches[2])}: unreadable netCDF file.*"
-                                                  rf"rule simulate.*`snakemake --forcerun "
-                                                  rf"{_e(batches[2])}` with the other options"):
+                                                  rf"rule simulate.*the snakemake command that "
+                                                  rf"stopped with `--forcerun "
+                                                  rf"{_e(batches[2])}` added"):
         open_batches(batches)
     points = write_dataset(_ds(), tmp_path / "points.nc")
     points.write_bytes(points.read_bytes()[:100])

@@ -182,8 +182,8 @@ def repair_command(paths: Sequence[str | os.PathLike[str]]) -> str:
     """How to re-create results files and everything made from them, as a message says it.
 
     Deleting a file does not do it: while the files made from it exist, Snakemake has
-    nothing to do. ``snakemake --forcerun PATH ...`` re-creates each ``PATH`` and re-runs
-    its consumers, given the options and targets of the run it repairs.
+    nothing to do. ``--forcerun PATH ...`` added to the command of the run re-creates
+    each ``PATH`` and re-runs what reads it.
 
     Parameters
     ----------
@@ -193,11 +193,10 @@ def repair_command(paths: Sequence[str | os.PathLike[str]]) -> str:
     Returns
     -------
     str
-        The command in backquotes, then which options to add.
+        ``run the snakemake command that stopped with `--forcerun PATH ...` added``.
     """
     files = " ".join(shlex.quote(str(p)) for p in paths)
-    return (f"`snakemake --forcerun {files}` with the other options and targets of the "
-            f"run that stopped (the same --configfile files)")
+    return f"run the snakemake command that stopped with `--forcerun {files}` added"
 
 
 def _unreadable(path: str | os.PathLike[str], err: BaseException) -> UnreadableFileError:
