@@ -10,7 +10,7 @@ import pytest
 import yaml
 
 from ttbpdem.cli import main
-from ttbpdem.config import load_config
+from ttbpdem.config import ConfigError, check_config_files, load_config
 from ttbpdem.models import simulation_settings
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -214,3 +214,16 @@ def test_both_doors_clear_inherited_settings_with_null(tmp_path, results, capsys
     for door, (code, message) in (("ttbpdem validate", _cli(capsys, results, str(used))),
                                   ("snakemake -n", _snakemake(results, str(used)))):
         assert code != 0 and "train.composition" in message and "['trailer']" in message, door
+
+
+def test_a_merge_key_and_its_overrides_are_no_key_twice(tmp_path):
+    # '<<: *base' and the keys that override it are one mapping, not a key given twice
+    path = tmp_path / "anchors.yaml"
+    path.write_text("train:\n  vehicle_types:\n    trailer: &car {Mc: 40000.0, L: 25.0}\n"
+                    "    spare:\n      <<: *car\n      L: 24.0\n")
+    check_config_files([path])
+    assert yaml.safe_load(path.read_text())["train"]["vehicle_types"]["spare"] == {
+        "Mc": 40000.0, "L": 24.0}
+    path.write_text("train:\n  vehicle_types:\n    spare:\n      L: 25.0\n      L: 24.0\n")
+    with pytest.raises(ConfigError, match="key 'L' appears twice"):
+        check_config_files([path])

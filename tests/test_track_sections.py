@@ -32,7 +32,8 @@ def config(model="planar", track=None, bridge=None, start=10.0):
     return load_config(overrides={
         "train": {"composition": ["tractor"]}, "bridge": {"n_spans": 1, **(bridge or {})},
         "track": {"margin": 10.0, **(track or {})},
-        "simulation": {"start_before_bridge": start, "model": model},
+        "simulation": {"start_before_bridge": start, "lateral_ramp": min(start, 20.0),
+                       "model": model},
         "responses": {"carbody3_displacement": None, "carbody4_acceleration": None}})
 
 
