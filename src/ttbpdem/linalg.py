@@ -24,8 +24,8 @@ import scipy.sparse as sp
 from .jit import kernel
 
 __all__ = ["Assembler", "backward_solve", "csr", "element_compliance", "envelope_factor",
-           "envelope_solve", "forward_solve", "kernel", "newmark_advance", "newmark_operands",
-           "newmark_rhs", "union_csr"]
+           "envelope_solve", "forward_solve", "hold_at_rest", "kernel", "newmark_advance",
+           "newmark_operands", "newmark_rhs", "union_csr"]
 
 
 @numba.njit(cache=True)
@@ -99,6 +99,14 @@ def envelope_solve(first: np.ndarray, lo_ptr: np.ndarray, lo_val: np.ndarray,
 
 
 @kernel
+def hold_at_rest(vectors: tuple, start: int, end: int) -> None:
+    """Rows ``start`` to ``end - 1`` of each array of ``vectors`` zeroed: DOFs that leave
+    the solved rows are held at rest (:func:`ttbpdem.models.rest_behind`)."""
+    for v in vectors:
+        v[start:end] = 0.0
+
+
+@kernel
 def newmark_advance(new: np.ndarray, x: np.ndarray, xd: np.ndarray, xa: np.ndarray,
                     dt: float) -> float:
     """Average-acceleration Newmark update to the step's solution ``new``, in place.
@@ -132,14 +140,14 @@ def newmark_operands(x: np.ndarray, xd: np.ndarray, xa: np.ndarray, dt: float,
 @kernel
 def newmark_rhs(indptr: np.ndarray, indices: np.ndarray, m_val: np.ndarray,
                  c_val: np.ndarray, vm: np.ndarray, vc: np.ndarray, out: np.ndarray,
-                 end: int) -> None:
-    """``out[:end] = (M vm + C vc)[:end]`` in one pass over the union sparsity pattern of
-    M and C (``out[end:]`` untouched).
+                 start: int, end: int) -> None:
+    """``out[start:end] = (M vm + C vc)[start:end]`` in one pass over the union sparsity
+    pattern of M and C (the rest of ``out`` untouched).
 
     ``m_val`` and ``c_val`` hold zeros where only the other matrix has an entry; the two
     sums are kept apart, so the result is bitwise that of two separate products.
     """
-    for i in range(end):
+    for i in range(start, end):
         sm = 0.0
         sc = 0.0
         for p in range(indptr[i], indptr[i + 1]):

@@ -379,6 +379,8 @@ properties:
       gravity: {$ref: "#/definitions/nonnegative", default: 9.81, description: "m s-2"}
       contact: {enum: [hertz, rigid], default: hertz, description: "normal wheel/rail contact of the planar model: hertz (a Hertz spring per wheel, F = (dz/G)^1.5, no tension; build_model warns when omega dt of the contact, linearised at the static load on the wheelset mass, exceeds 2) or rigid (the wheels follow the rail, the force may become a pull: output steps with a force <= 0 are counted in wheel_lift). The spatial model takes hertz only"}
       lateral_ramp: {$ref: "#/definitions/nonnegative", default: 20.0, description: "spatial model: the lateral irregularities and the cross level fade in (half cosine) over this many metres ahead of the leading wheelset's start position, so the train starts in static equilibrium (m; 0: none). Keep it within start_before_bridge"}
+      solver: {enum: [exact, fast], default: exact, description: "both models (ttbpdem.models.SOLVERS): exact solves every track-bridge row that can move in every step (the planar model all, the spatial model all but the track more than 45 m ahead of the train, held at rest); fast also holds at rest the track more than window_behind behind the rear wheelset before the bridge, and in the planar model the track ahead as in the spatial one. docs/performance.md gives its speed and its error against exact"}
+      window_behind: {$ref: "#/definitions/positive", default: 20.0, description: "both models with solver fast: track more than this far behind the rear wheelset (and before the bridge, less this distance) is held at rest, m (ttbpdem.models.rest_behind; the sweep in tests/test_fast_solver.py and docs/performance.md chose the default)"}
 
   contact:
     type: object

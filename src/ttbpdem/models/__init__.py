@@ -30,7 +30,7 @@ if TYPE_CHECKING:
 __all__ = ["MODEL_NAMES", "INDEX_DIMS", "Response", "RunModel", "SimulationDiverged",
            "TrainTrackModel", "get", "responses", "all_response_variables", "collect", "build",
            "uniform_grid", "front_positions", "simulation_settings", "active_rows",
-           "DT_MAX", "REST_AHEAD"]
+           "rest_behind", "solve_rows", "DT_MAX", "REST_AHEAD", "SOLVERS"]
 
 #: Names of the models (modules of this package), the allowed ``simulation.model``.
 MODEL_NAMES: tuple[str, ...] = ("planar", "spatial")
@@ -55,6 +55,13 @@ DT_MAX = 1.0e-3
 #: of lateral and vertical irregularity, 60 m before the bridge, 1e-5 at 30 m and 3e-10
 #: at 45 m (``tests/test_spatial.py``).
 REST_AHEAD = 45.0
+
+#: ``simulation.solver``: ``exact`` solves every row of the track and bridge that can
+#: move (the planar model all of them, the spatial model all but those ahead of the
+#: train, :func:`active_rows`); ``fast`` also holds the track more than
+#: ``simulation.window_behind`` behind the train at rest (:func:`rest_behind`), and the
+#: planar model the track ahead as the spatial one does (:func:`solve_rows`).
+SOLVERS: tuple[str, ...] = ("exact", "fast")
 
 
 class SimulationDiverged(RuntimeError):
@@ -215,8 +222,9 @@ def all_response_variables() -> list[str]:
 def simulation_settings(config: Mapping[str, Any]) -> dict[str, Any]:
     """The ``simulation`` settings every model reads, checked: ``dt`` (s), ``n_steps``
     (time steps of the run), ``every`` (output steps), ``tol`` (contact tolerance),
-    ``iters``, ``gravity`` (m s-2) and ``contact`` (the normal contact law: one of the
-    model's ``contact_laws``)."""
+    ``iters``, ``gravity`` (m s-2), ``contact`` (the normal contact law: one of the
+    model's ``contact_laws``), ``solver`` (one of :data:`SOLVERS`) and ``behind`` (m,
+    ``simulation.window_behind``)."""
     sim = config["simulation"]
     dt = float(sim["dt"])
     if not 0 < dt <= DT_MAX:
@@ -242,8 +250,14 @@ def simulation_settings(config: Mapping[str, Any]) -> dict[str, Any]:
     if contact not in laws:
         raise ValueError(f"simulation.contact must be one of {list(laws)} for simulation.model "
                          f"{sim['model']!r}, got {contact!r}")
+    solver = sim.get("solver", "exact")
+    if solver not in SOLVERS:
+        raise ValueError(f"simulation.solver must be one of {list(SOLVERS)}, got {solver!r}")
+    behind = float(sim.get("window_behind", 20.0))
+    if not behind > 0:
+        raise ValueError(f"simulation.window_behind must be > 0 (m), got {behind}")
     return {"dt": dt, "n_steps": n_steps, "every": every, "tol": tol, "iters": iters,
-            "gravity": gravity, "contact": contact}
+            "gravity": gravity, "contact": contact, "solver": solver, "behind": behind}
 
 
 def uniform_grid(x: np.ndarray, lo: float, hi: float) -> tuple[float, float]:
@@ -316,3 +330,56 @@ def active_rows(dof_position: np.ndarray, front: np.ndarray, bridge_length: floa
     reach = np.where(reach >= 0.0, np.maximum(reach, bridge_length + ahead), reach)
     end = np.searchsorted(np.asarray(dof_position, dtype=float), reach, side="right")
     return np.maximum.accumulate(end).astype(np.int64)
+
+
+def rest_behind(dof_position: np.ndarray, rear: np.ndarray, behind: float) -> np.ndarray:
+    """Number of leading DOFs the fast solver holds at rest in each step: the track
+    that the train has left ``behind`` metres behind it, before the bridge.
+
+    The DOFs are numbered by track position, so these are the leading ones. Behind the
+    train the rail's deflection bowl decays as ``exp(-x / L)``, ``L`` about 1 m, and its
+    free vibration is damped by the supports; the bridge (from position 0 on) and the
+    track within ``behind`` of its start are never held. Holding the leading rows at
+    rest sets their right-hand side to zero (their forward substitution is then zero,
+    :func:`ttbpdem.linalg.forward_solve`) and leaves them out of the back substitution:
+    the rest is solved as though the track behind were unloaded and at rest, an error
+    that falls with ``behind`` (``tests/test_fast_solver.py``).
+
+    Parameters
+    ----------
+    dof_position : ndarray, shape (n_dofs,)
+        Track position of each DOF, m, non-decreasing.
+    rear : ndarray, shape (n_steps + 1,)
+        Position of the rear wheelset in each step, m, non-decreasing.
+    behind : float
+        m, ``simulation.window_behind``.
+
+    Returns
+    -------
+    ndarray of int64, shape (n_steps + 1,)
+        Non-decreasing.
+    """
+    reach = np.minimum(np.asarray(rear, dtype=float), 0.0) - behind
+    start = np.searchsorted(np.asarray(dof_position, dtype=float), reach, side="left")
+    return np.maximum.accumulate(start).astype(np.int64)
+
+
+def solve_rows(dof_position: np.ndarray, run: Mapping[str, Any], bridge_length: float,
+               solver: str, behind: float, hold_ahead: bool
+               ) -> tuple[np.ndarray, np.ndarray]:
+    """The rows ``start, end`` (each (n_steps + 1,), int64) a step solves for: those
+    from ``start`` on and below ``end``, the rest held at rest.
+
+    ``run`` holds :func:`ttbpdem.models.common.run_settings`' ``x_start``, ``speed``,
+    ``dt``, ``n_steps`` and ``offsets``; ``solver`` is ``simulation.solver``
+    (:data:`SOLVERS`). ``exact`` holds the track ahead (:func:`active_rows`) where
+    ``hold_ahead``, nothing behind; ``fast`` holds both (:func:`rest_behind`).
+    """
+    front = run["x_start"] + run["speed"] * run["dt"] * np.arange(run["n_steps"] + 1)
+    fast = solver == "fast"
+    n = np.asarray(dof_position).size
+    end = (active_rows(dof_position, front, bridge_length) if hold_ahead or fast
+           else np.full(front.size, n, dtype=np.int64))
+    start = (rest_behind(dof_position, front - np.max(run["offsets"]), behind) if fast
+             else np.zeros(front.size, dtype=np.int64))
+    return start, end

@@ -28,7 +28,7 @@ from ttbpdem.bridge import GirderModel, girder_model, girder_point, simply_suppo
 from ttbpdem.contact.hertz import hertz_coefficient
 from ttbpdem.damping import coupled_rayleigh
 from ttbpdem.linalg import Assembler, csr, element_compliance, union_csr
-from ttbpdem.models import simulation_settings
+from ttbpdem.models import simulation_settings, solve_rows
 from ttbpdem.track import (
     SupportStack,
     TrackModel,
@@ -47,12 +47,13 @@ from .model import Model
 
 class _Dofs(NamedTuple):
     """The track-bridge DOFs numbered in position order (:func:`_number_dofs`): ``n`` of
-    them; ``rail`` (n_nodes, 2) each rail node's deflection and rotation; ``layers``
-    each support's layer DOFs; ``girder`` (n_spans, n_girder_dofs) the girders' free
-    DOFs; the girder's matrices ``kg``, ``mg`` and DOF ``index`` (node, kind) of
-    :func:`ttbpdem.bridge.simply_supported_beam`."""
+    them at ``position`` (m); ``rail`` (n_nodes, 2) each rail node's deflection and
+    rotation; ``layers`` each support's layer DOFs; ``girder`` (n_spans, n_girder_dofs)
+    the girders' free DOFs; the girder's matrices ``kg``, ``mg`` and DOF ``index`` (node,
+    kind) of :func:`ttbpdem.bridge.simply_supported_beam`."""
 
     n: int
+    position: np.ndarray
     rail: np.ndarray
     layers: list[np.ndarray]
     girder: np.ndarray
@@ -79,10 +80,13 @@ def _number_dofs(rail_x: np.ndarray, supports: np.ndarray, n_layers: np.ndarray,
     n = x.size
     rank = np.empty(n, dtype=np.int64)
     rank[np.lexsort((kind, x))] = np.arange(n)
+    position = np.empty(n)
+    position[rank] = x
     layers = np.split(rank[2 * rail_x.size:2 * rail_x.size + n_layers.sum()],
                       np.cumsum(n_layers)[:-1])
     girder_dofs = rank[n - girder.n_spans * kg.shape[0]:].reshape(girder.n_spans, kg.shape[0])
-    return _Dofs(n, rank[:2 * rail_x.size].reshape(-1, 2), layers, girder_dofs, kg, mg, index)
+    return _Dofs(n, position, rank[:2 * rail_x.size].reshape(-1, 2), layers, girder_dofs, kg,
+                 mg, index)
 
 
 def _supports(k_asm: Assembler, m_asm: Assembler, c_asm: Assembler, dofs: _Dofs,
@@ -181,8 +185,12 @@ def build_model(config: Mapping[str, Any]) -> Model:
     if sim["contact"] == "hertz":
         unsprung = np.concatenate([np.diag(v.mass)[v.wheelset_dofs] for v in vehicles])
         warn_contact_chatter(contact_step(hertz_g, train["static_loads"], unsprung, dt), dt)
+    run = common.run_settings(config, sim, len(vehicles))
+    start, end = solve_rows(dofs.position, run, layout.bridge_length(config), sim["solver"],
+                            sim["behind"], hold_ahead=False)
     return Model(
-        **common.run_settings(config, sim, len(vehicles)), **train,
+        **run, **train, dof_position=dofs.position, active_start=start, active_end=end,
+        solver=sim["solver"],
         mass=csr(m_mat), damping=csr(c_mat), stiffness=csr(k_mat),
         newmark=union_csr(m_mat, c_mat), effective=effective, static=static,
         rail_x0=float(rail_x[0]), rail_element_length=rail_le, element_dofs=element_dofs,

@@ -6,8 +6,11 @@ A step (:func:`time_loop`) finds the wheels' contact points and compliances
 step's contact forces (:func:`predict`), iterates the contact forces
 (:func:`iterate_contact`), completes the structure's solve behind the train and
 advances the Newmark state (:func:`advance`), and records the outputs (:func:`record`).
-Every kernel keeps the floating-point operation order of the single loop it was cut
-from, so the results are bit for bit those of that loop.
+A step solves the rows from ``newmark.start[step]`` on and below ``newmark.end[step]``
+(all of them but with ``simulation.solver: fast``, :func:`ttbpdem.models.solve_rows`),
+the rest held at rest (:func:`hold_behind`). Every kernel keeps the floating-point
+operation order of the single loop it was cut from, so the results are bit for bit
+those of that loop.
 
 A kernel reads the arrays of its structures once, at its start: each array read from a
 structure is a new reference that numba counts (an atomic increment and decrement, where
@@ -89,8 +92,16 @@ def contact_geometry(x_front: float, track: Track, vehicles: Vehicles,
 
 
 @kernel
+def hold_behind(state: State, work: Work, start: int, stop: int) -> None:
+    """The DOFs ``start`` to ``stop - 1``, which leave the solved rows, held at rest: their
+    state, the step's solution, right-hand side and Newmark operands zeroed."""
+    linalg.hold_at_rest((state.u, state.ud, state.ua, work.u_new, work.tmp1, work.tmp2,
+                         work.rhs), start, stop)
+
+
+@kernel
 def predict(newmark: Newmark, track: Track, vehicles: Vehicles, state: State, work: Work,
-            wheels: Wheels) -> None:
+            wheels: Wheels, start: int, end: int) -> None:
     """The step's solution ``work.u_new``, ``work.z_new`` under the previous step's
     contact forces.
 
@@ -98,7 +109,8 @@ def predict(newmark: Newmark, track: Track, vehicles: Vehicles, state: State, wo
     weights of wheelset ``k``, ``S_k`` its force, N, positive down). Each vehicle: its
     Newmark right-hand side (:func:`~ttbpdem.models.common.vehicle_rhs`) less the forces
     (the wheels push their wheelset up), times its effective inverse
-    (:func:`~ttbpdem.models.common.vehicle_solve`).
+    (:func:`~ttbpdem.models.common.vehicle_solve`). The structure's rows ``start`` to
+    ``end - 1``; those below are zero in ``work.rhs``, those from ``end`` on too.
     """
     e, rhs, z_new, vrhs = newmark.effective, work.rhs, work.z_new, work.vrhs
     element_dofs, elem, shape = track.element_dofs, wheels.elem, wheels.shape
@@ -106,13 +118,13 @@ def predict(newmark: Newmark, track: Track, vehicles: Vehicles, state: State, wo
     inverse, ws_dofs = vehicles.effective_inverse, vehicles.wheelset_dofs
     z, zd, za, force = state.z, state.zd, state.za, state.force
     linalg.newmark_rhs(newmark.indptr, newmark.indices, newmark.mass, newmark.damping,
-                       work.tmp1, work.tmp2, rhs, rhs.size)
+                       work.tmp1, work.tmp2, rhs, start, end)
     for k in range(elem.size):
         s = force[k, 0] + force[k, 1]
         for a in range(4):
             rhs[element_dofs[elem[k], a]] += s * shape[k, a]
-    linalg.envelope_solve(e.first, e.lo_ptr, e.lo_val, e.up_ptr, e.up_val, e.inv_diag,
-                          rhs)
+    linalg.forward_solve(e.first, e.lo_ptr, e.lo_val, e.inv_diag, rhs, start, end)
+    linalg.backward_solve(e.up_ptr, e.up_val, e.inv_diag, rhs, start, end)
     work.u_new[:] = rhs
     for iv in range(z.shape[0]):
         vehicle_rhs(mass[iv], damping[iv], gravity[iv], z[iv], zd[iv], za[iv], newmark.dt, vrhs)
@@ -123,7 +135,7 @@ def predict(newmark: Newmark, track: Track, vehicles: Vehicles, state: State, wo
 
 @kernel
 def iterate_contact(newmark: Newmark, track: Track, vehicles: Vehicles, contact: Contact,
-                    state: State, work: Work, wheels: Wheels, lo: int) -> int:
+                    state: State, work: Work, wheels: Wheels, lo: int, end: int) -> int:
     """Correct the step's solution until every contact residual is within the tolerance;
     returns the number of corrections, or -1 if ``max_iterations`` did not do. With
     prescribed forces nothing is iterated (0).
@@ -135,12 +147,12 @@ def iterate_contact(newmark: Newmark, track: Track, vehicles: Vehicles, contact:
     increments halved between the wheels; Hertz: the linearised contact problem,
     :func:`~ttbpdem.models.planar.contact.contact_newton`, each wheel at Hertz's law of
     its approach shifted by the rail and wheelset compliance); the response to the
-    wheelset force increments ``d_s`` added, the structure's from row ``lo`` on (the
+    wheelset force increments ``d_s`` added, the structure's rows ``lo`` to ``end - 1`` (the
     rows below, behind the train, are completed once per step from ``corr_sum``, the
     sum of the corrections: :func:`advance`), each vehicle's through its effective
     inverse.
     """
-    e, element_dofs, n = newmark.effective, track.element_dofs, work.u_new.size
+    e, element_dofs = newmark.effective, track.element_dofs
     corr, corr_sum, u_new, z_new = work.corr, work.corr_sum, work.u_new, work.z_new
     ws_dofs, inverse = vehicles.wheelset_dofs, vehicles.effective_inverse
     hertz_g, rigid, force_tol, max_iter = (contact.hertz_g, contact.rigid, contact.tolerance,
@@ -183,13 +195,13 @@ def iterate_contact(newmark: Newmark, track: Track, vehicles: Vehicles, contact:
                 force[k, 0] = normal_force(d_l[k] - shift, hertz_g[k])
                 force[k, 1] = normal_force(d_r[k] - shift, hertz_g[k])
                 d_s[k] = force[k, 0] + force[k, 1] - s_cur[k]
-        corr[:] = 0.0
+        corr[lo:end] = 0.0
         for k in range(n_ws):
             for a in range(4):
                 corr[element_dofs[elem[k], a]] += d_s[k] * shape[k, a]
-        linalg.forward_solve(e.first, e.lo_ptr, e.lo_val, e.inv_diag, corr, lo, n)
-        linalg.backward_solve(e.up_ptr, e.up_val, e.inv_diag, corr, lo, n)
-        for i in range(lo, n):
+        linalg.forward_solve(e.first, e.lo_ptr, e.lo_val, e.inv_diag, corr, lo, end)
+        linalg.backward_solve(e.up_ptr, e.up_val, e.inv_diag, corr, lo, end)
+        for i in range(lo, end):
             u_new[i] += corr[i]
             corr_sum[i] = corr[i] if it == 1 else corr_sum[i] + corr[i]
         for k in range(n_ws):
@@ -200,23 +212,25 @@ def iterate_contact(newmark: Newmark, track: Track, vehicles: Vehicles, contact:
 
 
 @kernel
-def advance(newmark: Newmark, state: State, work: Work, lo: int, it: int) -> float:
+def advance(newmark: Newmark, state: State, work: Work, lo: int, it: int, start: int,
+            end: int) -> float:
     """Complete the step and advance the state to it; returns the sum of the new ``u``
     (a finiteness check).
 
-    The rows below ``lo`` (behind the train; the contact check does not need them) are
-    back-substituted once for the sum of the step's ``it`` corrections; then the
-    Newmark update of the structure and the vehicles, and the operands of the next
-    step's right-hand side.
+    The rows ``start`` to ``lo - 1`` (behind the train; the contact check does not need
+    them) are back-substituted once for the sum of the step's ``it`` corrections; then
+    the Newmark update of the structure's rows ``start`` to ``end - 1`` and the
+    vehicles, and the operands of the next step's right-hand side.
     """
     e, dt, u_new, corr_sum = newmark.effective, newmark.dt, work.u_new, work.corr_sum
     if it > 0:
-        corr_sum[:lo] = 0.0
-        linalg.backward_solve(e.up_ptr, e.up_val, e.inv_diag, corr_sum, 0, lo)
-        for i in range(lo):
+        corr_sum[start:lo] = 0.0
+        linalg.backward_solve(e.up_ptr, e.up_val, e.inv_diag, corr_sum, start, lo)
+        for i in range(start, lo):
             u_new[i] += corr_sum[i]
-    total = linalg.newmark_advance(u_new, state.u, state.ud, state.ua, dt)
-    linalg.newmark_operands(state.u, state.ud, state.ua, dt, work.tmp1, work.tmp2)
+    u, ud, ua = state.u[start:end], state.ud[start:end], state.ua[start:end]
+    total = linalg.newmark_advance(u_new[start:end], u, ud, ua, dt)
+    linalg.newmark_operands(u, ud, ua, dt, work.tmp1[start:end], work.tmp2[start:end])
     linalg.newmark_advance(work.z_new.reshape(-1), state.z.reshape(-1),
                            state.zd.reshape(-1), state.za.reshape(-1), dt)
     return total
@@ -270,15 +284,19 @@ def time_loop(newmark: Newmark, track: Track, vehicles: Vehicles, contact: Conta
     n_out = 0
     for step in range(newmark.n_steps + 1):
         if step > 0:
+            start, end = newmark.start[step], newmark.end[step]
+            if start > newmark.start[step - 1]:
+                hold_behind(state, work, newmark.start[step - 1], start)
             t = step * dt
             x_front = vehicles.x_start + vehicles.speed * t
             lo = contact_geometry(x_front, track, vehicles, wheels)
-            predict(newmark, track, vehicles, state, work, wheels)
-            it = iterate_contact(newmark, track, vehicles, contact, state, work, wheels, lo)
+            predict(newmark, track, vehicles, state, work, wheels, start, end)
+            it = iterate_contact(newmark, track, vehicles, contact, state, work, wheels, lo,
+                                 end)
             if it < 0:
                 return NOT_CONVERGED, step
             iterations[step] = it
-            total = advance(newmark, state, work, lo, it)
+            total = advance(newmark, state, work, lo, it, start, end)
             if follow:
                 follow_rail(x_front, dt, track, vehicles, state, wheels)
             if not (np.isfinite(total) and np.isfinite(np.sum(state.z))):

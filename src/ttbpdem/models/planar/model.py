@@ -76,6 +76,10 @@ class Model(RunModel):
     static_loads: np.ndarray     # (n_wheelsets,) N per wheelset, wheelsets held level
     n_dofs: int
     rigid_contact: bool          # simulation.contact == "rigid": the wheels follow the rail
+    dof_position: np.ndarray     # (n_dofs,) track position of each DOF, m
+    active_start: np.ndarray     # (n_steps + 1,) leading DOFs held at rest in each step
+    active_end: np.ndarray       # (n_steps + 1,) leading DOFs solved for in each step
+    solver: str                  # simulation.solver (ttbpdem.models.SOLVERS)
 
     @property
     def n_spans(self) -> int:

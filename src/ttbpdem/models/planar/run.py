@@ -56,6 +56,8 @@ def _run(model: Model, force: np.ndarray, u: np.ndarray, z: np.ndarray, profile:
          prescribed: bool) -> dict[str, np.ndarray]:
     """The time loop from the static state ``u``, ``z``, ``force``; the result dict of
     :func:`simulate`."""
+    u[model.active_end[0]:] = 0.0        # at rest ahead of the train and far behind it
+    u[:model.active_start[0]] = 0.0      # (ttbpdem.models.solve_rows)
     out = allocate_outputs(model)
     iterations = np.zeros(model.n_steps + 1, dtype=np.int64)
     status, step = time_loop(Newmark.of(model), Track.of(model, profile), Vehicles.of(model),

@@ -30,7 +30,9 @@ class Newmark(NamedTuple):
 
     ``indptr``, ``indices``, ``mass``, ``damping``: M and C on the union of their
     sparsity patterns (:func:`ttbpdem.linalg.newmark_rhs`); ``effective``: the factor of
-    ``K + 4/dt^2 M + 2/dt C``.
+    ``K + 4/dt^2 M + 2/dt C``; ``start``, ``end`` (n_steps + 1,): each step solves the
+    rows from ``start`` on and below ``end``, the rest held at rest
+    (:func:`ttbpdem.models.solve_rows`).
     """
 
     dt: float
@@ -41,12 +43,14 @@ class Newmark(NamedTuple):
     mass: np.ndarray
     damping: np.ndarray
     effective: EnvelopeFactor
+    start: np.ndarray
+    end: np.ndarray
 
     @classmethod
     def of(cls, model: Model) -> Newmark:
         """The time stepping and operators of ``model``."""
         return cls(model.dt, model.n_steps, model.output_every, *model.newmark,
-                   EnvelopeFactor(*model.effective))
+                   EnvelopeFactor(*model.effective), model.active_start, model.active_end)
 
 
 class Profile(NamedTuple):

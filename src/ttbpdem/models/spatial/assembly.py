@@ -40,7 +40,7 @@ from ttbpdem.bridge3d import SpatialBridge, deck_attachment, spatial_bridge
 from ttbpdem.contact.creep import shear_modulus
 from ttbpdem.damping import coupled_rayleigh
 from ttbpdem.linalg import Assembler, element_compliance, union_csr
-from ttbpdem.models import RunModel, active_rows, simulation_settings
+from ttbpdem.models import RunModel, simulation_settings, solve_rows
 from ttbpdem.track import (
     SpatialTrack,
     SupportStack,
@@ -97,7 +97,9 @@ class Model(RunModel):
     lateral_ramp: float            # m over which lateral irregularities fade in
     n_dofs: int
     dof_position: np.ndarray       # (n_dofs,) track position of each DOF, m
+    active_start: np.ndarray       # (n_steps + 1,) leading DOFs held at rest in each step
     active_end: np.ndarray         # (n_steps + 1,) leading DOFs solved for in each step
+    solver: str                    # simulation.solver (ttbpdem.models.SOLVERS)
     deck: Any = None               # the 3D bridge (bridge3d.SpatialBridge), None: girders
 
     @property
@@ -380,7 +382,8 @@ def build_model(config: Mapping[str, Any], contact_table: xr.Dataset | None = No
     pair_dofs = np.concatenate([rail[0, :, :5], rail[1, :, :5], rail[0, :, 5:], rail[1, :, 5:]],
                                axis=1)
     run = common.run_settings(config, sim, len(vehicles))
-    front = run["x_start"] + run["speed"] * dt * np.arange(run["n_steps"] + 1)
+    start, end = solve_rows(dofs.position, run, layout.bridge_length(config), sim["solver"],
+                            sim["behind"], hold_ahead=True)
     return Model(
         **run, newmark=union_csr(m_mat, c_mat), effective=effective, static=static,
         stiffness=(k_mat.indptr, k_mat.indices, k_mat.data),
@@ -392,5 +395,5 @@ def build_model(config: Mapping[str, Any], contact_table: xr.Dataset | None = No
         **_contact(config, table, 4 * len(vehicles)),
         head_height=track.head_height,
         lateral_ramp=float(config["simulation"]["lateral_ramp"]), n_dofs=dofs.n,
-        dof_position=dofs.position, deck=deck,
-        active_end=active_rows(dofs.position, front, layout.bridge_length(config)))
+        dof_position=dofs.position, deck=deck, active_start=start, active_end=end,
+        solver=sim["solver"])

@@ -22,7 +22,10 @@ only with a shorter ``simulation.dt``; the error says so.
 
 In step ``s`` the structure's DOFs from ``run.active_end[s]`` on (non-decreasing) are
 held at rest (:func:`ttbpdem.models.active_rows`): they are zero in ``motion.u`` and
-solved for from the step they enter the range on.
+solved for from the step they enter the range on; so are those below
+``run.active_start[s]`` (non-decreasing; zero but with ``simulation.solver: fast``,
+:func:`ttbpdem.models.rest_behind`), zeroed in the step they leave the range
+(:func:`hold_behind`).
 
 References
 ----------
@@ -47,6 +50,7 @@ from ttbpdem.jit import kernel
 from ttbpdem.linalg import (
     backward_solve,
     forward_solve,
+    hold_at_rest,
     newmark_advance,
     newmark_operands,
     newmark_rhs,
@@ -82,16 +86,17 @@ from .structures import (
 from .table import WheelState
 
 __all__ = ["advance", "aitken", "contact_iteration", "contact_loads", "contact_states",
-           "exact_rail_update", "local_rail_update", "locate_train", "point_compliance",
-           "predict_track", "predict_vehicles", "rail_load_increments", "relax",
-           "time_loop", "vehicle_update"]
+           "exact_rail_update", "hold_behind", "local_rail_update", "locate_train",
+           "point_compliance", "predict_track", "predict_vehicles", "rail_load_increments",
+           "relax", "time_loop", "vehicle_update"]
 
 
 @kernel
 def locate_train(run: Run, rails: Rails, excitation: Excitation, step: int,
                  wheels: Wheels) -> None:
     """Every wheelset's rail element, Hermite weights and irregularities in ``step``,
-    and the step's rows: the lowest rail DOF under the train and the active rows' end."""
+    and the step's rows: the lowest rail DOF under the train and the active rows' end
+    and start."""
     t = step * run.dt
     le, dofs, offsets = rails.element_length, rails.dofs, run.offsets
     x0, dx, values = excitation
@@ -114,6 +119,15 @@ def locate_train(run: Run, rails: Rails, excitation: Excitation, step: int,
                 lo = min(lo, dofs[side, element[k], a])
     wheels.rows[0] = lo
     wheels.rows[1] = run.active_end[step]
+    wheels.rows[2] = run.active_start[step]
+
+
+@kernel
+def hold_behind(motion: Motion, work: Work, start: int, stop: int) -> None:
+    """The DOFs ``start`` to ``stop - 1``, which leave the active rows, held at rest: their
+    state, trial solution, right-hand side and Newmark operands zeroed."""
+    hold_at_rest((motion.u, motion.ud, motion.ua, motion.u_new, motion.tmp1, motion.tmp2,
+                  work.rhs), start, stop)
 
 
 @kernel
@@ -123,17 +137,18 @@ def predict_track(track: Track, rails: Rails, wheels: Wheels, points: Points, mo
     loads: the forward substitution of every active row; the back substitution of the
     rows under and ahead of the train (from ``wheels.rows[0]``) now, of those behind it
     once the contact forces have converged (the forward result stays there till then)."""
-    lo, end, factor = wheels.rows[0], wheels.rows[1], track.effective
+    lo, end, start, factor = wheels.rows[0], wheels.rows[1], wheels.rows[2], track.effective
     rhs, load, on_rail, dofs = work.rhs, work.spread, points.on_rail, rails.dofs
     element, shape, xi = wheels.element, wheels.shape, wheels.xi
     newmark_rhs(track.indptr, track.indices, track.mass, track.damping, motion.tmp1,
-                motion.tmp2, rhs, end)
+                motion.tmp2, rhs, start, end)
     for k in range(element.size):
         for p in range(on_rail.shape[1]):
             spread(on_rail[k, p], shape[k], xi[k], load)
             for a in range(10):
                 rhs[dofs[p % 2, element[k], a]] += load[a]
-    forward_solve(factor.first, factor.lo_ptr, factor.lo_val, factor.inv_diag, work.rhs, 0, end)
+    forward_solve(factor.first, factor.lo_ptr, factor.lo_val, factor.inv_diag, work.rhs, start,
+                  end)
     motion.u_new[:] = work.rhs
     backward_solve(factor.up_ptr, factor.up_val, factor.inv_diag, motion.u_new, lo, end)
 
@@ -445,13 +460,13 @@ def contact_iteration(system: System, state: State, step: int,
 
 
 @kernel
-def advance(motion: Motion, dt: float, end: int) -> bool:
-    """The Newmark update of the active rows (below ``end``) and the vehicles to the
-    step's solution, and the next right-hand side's vectors; whether the state is
+def advance(motion: Motion, dt: float, start: int, end: int) -> bool:
+    """The Newmark update of the active rows (``start`` to ``end - 1``) and the vehicles
+    to the step's solution, and the next right-hand side's vectors; whether the state is
     finite."""
-    u, ud, ua = motion.u[:end], motion.ud[:end], motion.ua[:end]
-    total = newmark_advance(motion.u_new[:end], u, ud, ua, dt)
-    newmark_operands(u, ud, ua, dt, motion.tmp1[:end], motion.tmp2[:end])
+    u, ud, ua = motion.u[start:end], motion.ud[start:end], motion.ua[start:end]
+    total = newmark_advance(motion.u_new[start:end], u, ud, ua, dt)
+    newmark_operands(u, ud, ua, dt, motion.tmp1[start:end], motion.tmp2[start:end])
     total += newmark_advance(motion.z_new.reshape(-1), motion.z.reshape(-1),
                              motion.zd.reshape(-1), motion.za.reshape(-1), dt)
     return np.isfinite(total)
@@ -475,6 +490,8 @@ def time_loop(system: System, excitation: Excitation, state: State, out: Respons
     n_out = 0
     for step in range(run.n_steps + 1):
         locate_train(run, rails, excitation, step, wheels)
+        if step > 0 and run.active_start[step] > run.active_start[step - 1]:
+            hold_behind(motion, work, run.active_start[step - 1], run.active_start[step])
         if step > 0:
             # structure and vehicles with the previous step's contact forces
             predict_track(track, rails, wheels, points, motion, work)
@@ -487,12 +504,12 @@ def time_loop(system: System, excitation: Excitation, state: State, out: Respons
             return status, step, wheel
         if step > 0:
             factor = track.effective
-            backward_solve(factor.up_ptr, factor.up_val, factor.inv_diag, motion.u_new, 0,
-                           wheels.rows[0])
+            backward_solve(factor.up_ptr, factor.up_val, factor.inv_diag, motion.u_new,
+                           wheels.rows[2], wheels.rows[0])
         # the forces the next step starts from
         contact_loads(points, points.force, contact.head_height, points.on_wheelset,
                       points.on_rail, work)
-        if step > 0 and not advance(motion, run.dt, wheels.rows[1]):
+        if step > 0 and not advance(motion, run.dt, wheels.rows[2], wheels.rows[1]):
             return 2, step, -1
         if step % run.output_every == 0:
             record(out, n_out, track, vehicles, points, motion, diagnostics.lifted)

@@ -85,6 +85,7 @@ def _starting_forces(model: Model, ex: Excitation, initial_lateral_shift: float
     forces[:, :2] = tread_forces
     z[:, model.wheelset_dofs[0, :, 1]] += float(initial_lateral_shift)
     u[model.active_end[0]:] = 0.0      # at rest ahead of the train (see active_rows)
+    u[:model.active_start[0]] = 0.0    # and far behind it (rest_behind)
     return u, z, forces
 
 

@@ -47,6 +47,7 @@ class Run(NamedTuple):
     speed: float                    # m/s
     x_start: float                  # m, leading wheelset at t = 0
     offsets: np.ndarray             # (n_wheelsets,) m behind the leading one
+    active_start: np.ndarray        # (n_steps + 1,) leading DOFs held at rest in each step
     active_end: np.ndarray          # (n_steps + 1,) leading DOFs solved for in each step
 
 
@@ -143,8 +144,8 @@ class Wheels(NamedTuple):
     slope: np.ndarray               # (n_wheelsets, 4) their slopes along the track
     irregularity: np.ndarray        # (n_wheelsets, 2, 3) per side: lateral (positive
                                     # left), vertical (positive down), its slope
-    rows: np.ndarray                # (2,) int: lowest rail DOF under the train, and
-                                    # the end of the step's active rows
+    rows: np.ndarray                # (3,) int: lowest rail DOF under the train, the
+                                    # end and the start of the step's active rows
 
 
 class Points(NamedTuple):
@@ -206,7 +207,7 @@ def system(model: Model) -> System:
     """The constant structures of a built model."""
     return System(
         Run(model.n_steps, model.output_every, model.dt, model.speed, model.x_start,
-            model.offsets, model.active_end),
+            model.offsets, model.active_start, model.active_end),
         Track(*model.newmark, EnvelopeFactor(*model.effective), model.midspan_dofs),
         Rails(model.rail_x0, model.rail_element_length, model.rail_dofs,
               model.rail_compliance, model.rail_compliance.shape[1] - 1),
@@ -223,7 +224,7 @@ def wheels(n_wheelsets: int) -> Wheels:
     """Zeroed :class:`Wheels` of ``n_wheelsets``."""
     return Wheels(np.zeros(n_wheelsets, dtype=np.int64), np.zeros(n_wheelsets),
                   np.zeros((n_wheelsets, 4)), np.zeros((n_wheelsets, 4)),
-                  np.zeros((n_wheelsets, 2, 3)), np.zeros(2, dtype=np.int64))
+                  np.zeros((n_wheelsets, 2, 3)), np.zeros(3, dtype=np.int64))
 
 
 def state(u: np.ndarray, z: np.ndarray, forces: np.ndarray) -> State:
