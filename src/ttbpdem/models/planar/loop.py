@@ -195,7 +195,7 @@ def iterate_contact(newmark: Newmark, track: Track, vehicles: Vehicles, contact:
                 force[k, 0] = normal_force(d_l[k] - shift, hertz_g[k])
                 force[k, 1] = normal_force(d_r[k] - shift, hertz_g[k])
                 d_s[k] = force[k, 0] + force[k, 1] - s_cur[k]
-        corr[lo:end] = 0.0
+        corr[:] = 0.0
         for k in range(n_ws):
             for a in range(4):
                 corr[element_dofs[elem[k], a]] += d_s[k] * shape[k, a]
