@@ -3,7 +3,8 @@
 The fast solver holds at rest the track more than ``simulation.window_behind`` behind
 the rear wheelset (before the bridge) and, in the planar model, the track more than
 45 m ahead of the train (:data:`ttbpdem.models.REST_AHEAD`, as the exact spatial solver
-does). On rough track, each response of the fast solver must stay within 0.3 % of the
+does), where the planar model also solves the structure for a step's first contact
+correction only (the later ones move the rail under the wheels by its compliance). On rough track, each response of the fast solver must stay within 0.3 % of the
 exact solver's peak of that series for displacements and forces and 1 % for
 accelerations, and the samples' mean and standard deviation within 0.5 % of theirs
 (issue 20). The cases have approaches long enough that both held regions are
@@ -101,7 +102,7 @@ def test_rest_behind_holds_the_track_left_behind_and_never_the_bridge():
 @pytest.mark.parametrize("cars, spans", [(1, 1), (2, 3)])
 def test_planar_fast_solver_matches_the_exact_one(cars, spans):
     # measured, 6 samples: the wheel force 2.9e-5 (1 car, 1 span) and 2.2e-5 (2 cars, 3
-    # spans) of its peak, the deck acceleration 9e-7 and 5e-6, the rest below 4e-8; the
+    # spans) of its peak, the deck acceleration 9e-7 and 6e-6, the rest below 5e-7; the
     # samples' mean and std 8e-5 and 7e-5 of theirs
     exact = planar.build_model(case("planar", cars, spans, "exact"))
     fast = planar.build_model(case("planar", cars, spans, "fast"))

@@ -32,7 +32,7 @@ from ttbpdem.contact.hertz import normal_force
 from ttbpdem.contact.kernels import interp_uniform
 from ttbpdem.linalg import kernel
 
-from ..common import vehicle_rhs, vehicle_solve
+from ..common import EnvelopeFactor, vehicle_rhs, vehicle_solve
 from .contact import contact_newton, rigid_increment, tridiagonal_row
 from .rail import follow_rail, locate_wheels
 from .structures import Contact, Newmark, Outputs, State, Track, Vehicles, Wheels, Work
@@ -53,7 +53,8 @@ def contact_geometry(x_front: float, track: Track, vehicles: Vehicles,
     wheelsets: the rail's from the effective inverse blocks between the elements under
     them (``comp_off[k]`` between wheelsets ``k`` and ``k + 1`` within the blocks'
     reach), each wheelset's own and those between the wheelsets of a vehicle from the
-    vehicle's effective inverse.
+    vehicle's effective inverse; the rail's part alone in ``rail_comp``,
+    ``rail_comp_off``.
     """
     compliance, inverse = track.element_compliance, vehicles.effective_inverse
     element_dofs, offsets, ws_dofs = track.element_dofs, vehicles.offsets, vehicles.wheelset_dofs
@@ -73,6 +74,7 @@ def contact_geometry(x_front: float, track: Track, vehicles: Vehicles,
             for b in range(4):
                 c += shape[k, a] * compliance[e, 0, a, b] * shape[k, b]
         iv, j = k // 4, ws_dofs[k // 4, k % 4]
+        wheels.rail_comp[k] = c
         comp[k] = c + inverse[iv, j, j]
     for k in range(n_ws - 1):
         d = elem[k] - elem[k + 1]
@@ -81,6 +83,7 @@ def contact_geometry(x_front: float, track: Track, vehicles: Vehicles,
             for a in range(4):
                 for b in range(4):
                     c += shape[k + 1, a] * compliance[elem[k + 1], d, a, b] * shape[k, b]
+        wheels.rail_comp_off[k] = c
         if k // 4 == (k + 1) // 4:
             c += inverse[k // 4, ws_dofs[k // 4, k % 4], ws_dofs[k // 4, (k + 1) % 4]]
         comp_off[k] = c
@@ -134,6 +137,26 @@ def predict(newmark: Newmark, track: Track, vehicles: Vehicles, state: State, wo
 
 
 @kernel
+def structure_correction(e: EnvelopeFactor, element_dofs: np.ndarray, work: Work,
+                         wheels: Wheels, lo: int, end: int, it: int) -> None:
+    """The structure's response to correction ``it``'s wheelset force increments
+    ``wheels.d_s`` (N) added to ``work.u_new``, rows ``lo`` to ``end - 1``, and summed in
+    ``work.corr_sum`` (the rows below, behind the train, are completed once per step
+    from it: :func:`advance`)."""
+    corr, corr_sum, u_new, elem, shape, d_s = (work.corr, work.corr_sum, work.u_new,
+                                               wheels.elem, wheels.shape, wheels.d_s)
+    corr[:] = 0.0
+    for k in range(elem.size):
+        for a in range(4):
+            corr[element_dofs[elem[k], a]] += d_s[k] * shape[k, a]
+    linalg.forward_solve(e.first, e.lo_ptr, e.lo_val, e.inv_diag, corr, lo, end)
+    linalg.backward_solve(e.up_ptr, e.up_val, e.inv_diag, corr, lo, end)
+    for i in range(lo, end):
+        u_new[i] += corr[i]
+        corr_sum[i] = corr[i] if it == 1 else corr_sum[i] + corr[i]
+
+
+@kernel
 def iterate_contact(newmark: Newmark, track: Track, vehicles: Vehicles, contact: Contact,
                     state: State, work: Work, wheels: Wheels, lo: int, end: int) -> int:
     """Correct the step's solution until every contact residual is within the tolerance;
@@ -147,13 +170,14 @@ def iterate_contact(newmark: Newmark, track: Track, vehicles: Vehicles, contact:
     increments halved between the wheels; Hertz: the linearised contact problem,
     :func:`~ttbpdem.models.planar.contact.contact_newton`, each wheel at Hertz's law of
     its approach shifted by the rail and wheelset compliance); the response to the
-    wheelset force increments ``d_s`` added, the structure's rows ``lo`` to ``end - 1`` (the
-    rows below, behind the train, are completed once per step from ``corr_sum``, the
-    sum of the corrections: :func:`advance`), each vehicle's through its effective
-    inverse.
+    wheelset force increments ``d_s`` added, the structure's rows ``lo`` to ``end - 1``
+    (:func:`structure_correction`), each vehicle's through its effective inverse. With
+    ``contact.local`` (``simulation.solver: fast``) the structure takes the first
+    correction only; the later ones, a small fraction of the first, move the rail
+    under the wheels by the rail's tridiagonal compliance alone (``wheels.local``, m).
     """
-    e, element_dofs = newmark.effective, track.element_dofs
-    corr, corr_sum, u_new, z_new = work.corr, work.corr_sum, work.u_new, work.z_new
+    e, element_dofs, u_new, z_new, local = (newmark.effective, track.element_dofs, work.u_new,
+                                            work.z_new, wheels.local)
     ws_dofs, inverse = vehicles.wheelset_dofs, vehicles.effective_inverse
     hertz_g, rigid, force_tol, max_iter = (contact.hertz_g, contact.rigid, contact.tolerance,
                                            contact.max_iterations)
@@ -163,12 +187,15 @@ def iterate_contact(newmark: Newmark, track: Track, vehicles: Vehicles, contact:
     s_cur, s_new, d_s, scratch = wheels.s_cur, wheels.s_new, wheels.d_s, wheels.scratch
     n_ws, nv = elem.size, z_new.shape[1]
     it = 0
+    local[:] = 0.0
     while not contact.prescribed:
         worst = 0.0
         for k in range(n_ws):
             wc = 0.0
             for a in range(4):
                 wc += shape[k, a] * u_new[element_dofs[elem[k], a]]
+            if contact.local:
+                wc += local[k]
             zw = z_new[k // 4, ws_dofs[k // 4, k % 4]]
             d_l[k] = zw - wc - r_left[k]
             d_r[k] = zw - wc - r_right[k]
@@ -195,15 +222,14 @@ def iterate_contact(newmark: Newmark, track: Track, vehicles: Vehicles, contact:
                 force[k, 0] = normal_force(d_l[k] - shift, hertz_g[k])
                 force[k, 1] = normal_force(d_r[k] - shift, hertz_g[k])
                 d_s[k] = force[k, 0] + force[k, 1] - s_cur[k]
-        corr[:] = 0.0
-        for k in range(n_ws):
-            for a in range(4):
-                corr[element_dofs[elem[k], a]] += d_s[k] * shape[k, a]
-        linalg.forward_solve(e.first, e.lo_ptr, e.lo_val, e.inv_diag, corr, lo, end)
-        linalg.backward_solve(e.up_ptr, e.up_val, e.inv_diag, corr, lo, end)
-        for i in range(lo, end):
-            u_new[i] += corr[i]
-            corr_sum[i] = corr[i] if it == 1 else corr_sum[i] + corr[i]
+        if it == 1 or not contact.local:
+            structure_correction(e, element_dofs, work, wheels, lo, end, it)
+        else:
+            for k in range(n_ws):
+                s_new[k] = s_cur[k] + d_s[k]
+            for k in range(n_ws):
+                local[k] += tridiagonal_row(wheels.rail_comp, wheels.rail_comp_off, s_new,
+                                            s_cur, k)
         for k in range(n_ws):
             iv, w = k // 4, ws_dofs[k // 4, k % 4]
             for i in range(nv):

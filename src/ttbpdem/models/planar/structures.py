@@ -114,13 +114,17 @@ class Contact(NamedTuple):
     """The contact law and its iteration: Hertz constants ``hertz_g`` (n_wheelsets,)
     m N^-2/3 or ``rigid`` contact; ``prescribed``: the forces stay as given (moving
     loads, no vehicles); ``tolerance`` N of the Hertz residual (or the rigid force
-    increment), at most ``max_iterations`` corrections a step."""
+    increment), at most ``max_iterations`` corrections a step; ``local``: the
+    corrections after a step's first move the rail under the wheels by its compliance
+    alone (``simulation.solver: fast``, :func:`~ttbpdem.models.planar.loop.
+    iterate_contact`)."""
 
     hertz_g: np.ndarray
     rigid: bool
     prescribed: bool
     tolerance: float
     max_iterations: int
+    local: bool
 
     @classmethod
     def of(cls, model: Model, prescribed: bool) -> Contact:
@@ -128,7 +132,7 @@ class Contact(NamedTuple):
         largest static wheelset load; ``prescribed`` for moving loads."""
         return cls(model.hertz_G, model.rigid_contact, prescribed,
                    model.contact_tolerance * float(np.max(model.static_loads)),
-                   model.max_iterations)
+                   model.max_iterations, model.solver == "fast")
 
 
 class State(NamedTuple):
@@ -180,9 +184,10 @@ class Wheels(NamedTuple):
     ``elem`` the rail element under the wheelset and ``shape`` (n_wheelsets, 4) its
     Hermite weights; ``r_left``, ``r_right`` the irregularities under its wheels (m);
     ``comp``, ``comp_off`` the tridiagonal point compliance of rail and wheelsets
-    (m/N); the approaches ``d_left``, ``d_right`` (m); the wheelset forces ``s_cur``
-    before and ``s_new`` after a Newton solve and their increment ``d_s`` (N);
-    ``scratch`` (4, n_wheelsets).
+    (m/N) and its rail part ``rail_comp``, ``rail_comp_off``; the approaches
+    ``d_left``, ``d_right`` (m); the wheelset forces ``s_cur`` before and ``s_new`` after
+    a Newton solve and their increment ``d_s`` (N); ``scratch`` (4, n_wheelsets); the
+    rail's motion under each wheelset by the local corrections ``local`` (m).
     """
 
     elem: np.ndarray
@@ -197,6 +202,9 @@ class Wheels(NamedTuple):
     s_new: np.ndarray
     d_s: np.ndarray
     scratch: np.ndarray
+    rail_comp: np.ndarray
+    rail_comp_off: np.ndarray
+    local: np.ndarray
 
     @classmethod
     def of(cls, model: Model) -> Wheels:
@@ -204,7 +212,8 @@ class Wheels(NamedTuple):
         n_ws = model.offsets.size
         return cls(np.zeros(n_ws, dtype=np.int64), np.zeros((n_ws, 4)), np.zeros(n_ws),
                    np.zeros(n_ws), np.zeros(n_ws), np.zeros(max(n_ws - 1, 1)),
-                   *(np.zeros(n_ws) for _ in range(5)), np.zeros((4, n_ws)))
+                   *(np.zeros(n_ws) for _ in range(5)), np.zeros((4, n_ws)), np.zeros(n_ws),
+                   np.zeros(max(n_ws - 1, 1)), np.zeros(n_ws))
 
 
 #: The recorded responses: a field per entry of RESPONSES, in its order, each of shape
