@@ -12,9 +12,11 @@ stages, then:
   runs a batch: start-up included), and once on an already running cluster of the same
   kind, after a warm-up round on it (start-up excluded).
 
-Usage: ``python benchmarks/bench_simulate.py [--samples N] [--workers W] [CONFIG ...]``;
-config files as for :func:`ttbpdem.config.load_config` (none: the embedded default;
-later files override earlier ones, e.g. ``config/config.yaml config/paper-planar.yaml``).
+Usage: ``python benchmarks/bench_simulate.py [--samples N] [--workers W] [--solver S]
+[CONFIG ...]``; config files as for :func:`ttbpdem.config.load_config` (none: the
+embedded default; later files override earlier ones, e.g. ``config/config.yaml
+config/paper-planar.yaml``); ``--solver`` overrides their ``simulation.solver``
+(``exact`` or ``fast``).
 """
 
 from __future__ import annotations
@@ -49,8 +51,10 @@ def main() -> None:
     parser.add_argument("configs", nargs="*", help="config files (default: the embedded one)")
     parser.add_argument("--samples", type=int, default=10, help="samples on one core")
     parser.add_argument("--workers", type=int, default=2, help="Dask worker processes")
+    parser.add_argument("--solver", help="simulation.solver (default: the configs')")
     args = parser.parse_args()
-    config = load_config(*args.configs)
+    config = load_config(*args.configs, overrides={"simulation": {"solver": args.solver}}
+                         if args.solver else None)
     print(f"os.cpu_count() = {os.cpu_count()}")
 
     module = get(config["simulation"]["model"])
@@ -64,7 +68,8 @@ def main() -> None:
         print(f"contact table stage: {time.perf_counter() - start:.2f} s")
     start = time.perf_counter()
     model = build(config, table)
-    print(f"{config['simulation']['model']} build_model: {time.perf_counter() - start:.2f} s, "
+    print(f"{config['simulation']['model']} ({config['simulation']['solver']} solver) "
+          f"build_model: {time.perf_counter() - start:.2f} s, "
           f"{model.n_dofs} DOFs, "
           f"{model.n_steps} steps of {model.dt} s, {model.n_vehicles} vehicles")
     n_dask = args.samples * args.workers

@@ -87,8 +87,8 @@ from .table import WheelState
 
 __all__ = ["advance", "aitken", "contact_iteration", "contact_loads", "contact_states",
            "exact_rail_update", "hold_behind", "local_rail_update", "locate_train",
-           "point_compliance", "predict_track", "predict_vehicles", "rail_load_increments",
-           "relax", "time_loop", "vehicle_update"]
+           "point_compliance", "point_compliance_factored", "predict_track",
+           "predict_vehicles", "rail_load_increments", "relax", "time_loop", "vehicle_update"]
 
 
 @kernel
@@ -256,6 +256,50 @@ def point_compliance(vehicles: Vehicles, rails: Rails, wheels: Wheels, k: int, w
                         for b in range(10):
                             c += sp[p1, j1, a] * block[ia, pair_index(p1 % 2, b)] * sp[p2, j2, b]
                     out[3 * p1 + j1, 3 * p2 + j2] += c
+
+
+@inlined
+def point_compliance_factored(vehicles: Vehicles, rails: Rails, wheels: Wheels, k: int,
+                              work: Work, out: np.ndarray) -> None:
+    """:func:`point_compliance` by factored products, the solver ``fast``'s: each
+    direction through the vehicle's inverse (``work.through_wheelset``) and the rail's
+    compliance block (``work.through_rail``) once, then its dot products with the
+    others; about a quarter of the operations. The rounding differs, which moves the
+    contact iteration's path within its tolerance (the compliances are the Newton's
+    coupling, not its residual), so the exact solver keeps :func:`point_compliance`."""
+    iv, w = k // 4, k % 4
+    ws, inv, dw, dr, sp = (vehicles.wheelset_dofs, vehicles.effective_inverse, work.dw,
+                           work.dr, work.spreads)
+    tw, tr = work.through_wheelset, work.through_rail
+    shape, xi = wheels.shape[k], wheels.xi[k]
+    n_p = dw.shape[0]
+    block = rails.compliance[wheels.element[k], 0]
+    for p in range(n_p):
+        for j in range(3):
+            spread(dr[p, j], shape, xi, sp[p, j])
+            for a in range(5):
+                s = 0.0
+                for b in range(5):
+                    s += inv[iv, ws[iv, w, a], ws[iv, w, b]] * dw[p, j, b]
+                tw[p, j, a] = s
+            for a in range(10):
+                ia = pair_index(p % 2, a)
+                s = 0.0
+                for b in range(10):
+                    s += block[ia, pair_index(p % 2, b)] * sp[p, j, b]
+                tr[p, j, a] = s
+    for i in range(3 * n_p):
+        p1, j1 = i // 3, i % 3
+        for j in range(i, 3 * n_p):
+            p2, j2 = j // 3, j % 3
+            c = 0.0
+            for a in range(5):
+                c += dw[p1, j1, a] * tw[p2, j2, a]
+            if p1 % 2 == p2 % 2:
+                for a in range(10):
+                    c += sp[p1, j1, a] * tr[p2, j2, a]
+            out[i, j] = c
+            out[j, i] = c
 
 
 @inlined
@@ -440,7 +484,9 @@ def contact_iteration(system: System, state: State, step: int,
         for k in range(states.shape[0]):
             for p in range(states.shape[1]):
                 directions(states[k, p], p % 2, contact.head_height, dw[p], dr[p])
-            if it == 1:   # kept through the step's iterations
+            if it == 1 and contact.fast:   # kept through the step's iterations
+                point_compliance_factored(vehicles, rails, wheels, k, work, comp[k])
+            elif it == 1:
                 point_compliance(vehicles, rails, wheels, k, work, comp[k])
             for p in range(states.shape[1]):
                 state_forces(states[k, p], contact, f_v[p])

@@ -97,6 +97,7 @@ class Contact(NamedTuple):
     friction: float                 # <= 0: linear Kalker, else the saturation's mu
     tolerance: float                # N, on every contact force's change
     max_iterations: int
+    fast: bool                      # simulation.solver fast: point_compliance_factored
 
 
 class System(NamedTuple):
@@ -181,6 +182,8 @@ class Work(NamedTuple):
     spreads: np.ndarray             # (n_points, 3, 10)
     dw: np.ndarray                  # (n_points, 3, 5) force directions on the wheelset
     dr: np.ndarray                  # (n_points, 3, 3) and on the rail
+    through_wheelset: np.ndarray    # (n_points, 3, 5) dw through the vehicle's inverse
+    through_rail: np.ndarray        # (n_points, 3, 10) spreads through the rail's block
     jacobian: np.ndarray            # (m, m)
     newton: np.ndarray              # (4, m)
 
@@ -217,7 +220,7 @@ def system(model: Model) -> System:
         Contact(model.table, model.table_y0, model.table_dy, model.head_height,
                 model.shear_modulus, model.friction,
                 model.contact_tolerance * float(np.max(model.static_loads)),
-                model.max_iterations))
+                model.max_iterations, model.solver == "fast"))
 
 
 def wheels(n_wheelsets: int) -> Wheels:
@@ -245,6 +248,7 @@ def state(u: np.ndarray, z: np.ndarray, forces: np.ndarray) -> State:
     work = Work(np.zeros(n), np.zeros(n), np.zeros(n), np.zeros((n_ws, 2, 10)),
                 np.zeros((n_ws, 2, 10)), np.zeros(z.shape[1]), np.zeros((2, 5)), np.zeros(11),
                 np.zeros(4), np.zeros((n_p, 4)), np.zeros(10), np.zeros((n_p, 3, 10)),
-                np.zeros((n_p, 3, 5)), np.zeros((n_p, 3, 3)), np.zeros((m, m)),
+                np.zeros((n_p, 3, 5)), np.zeros((n_p, 3, 3)), np.zeros((n_p, 3, 5)),
+                np.zeros((n_p, 3, 10)), np.zeros((m, m)),
                 np.zeros((4, m)))
     return State(motion, wheels(n_ws), points, work)
