@@ -3,14 +3,14 @@
 The fast solver holds at rest the track more than ``simulation.window_behind`` behind
 the rear wheelset (before the bridge) and, in the planar model, the track more than
 45 m ahead of the train (:data:`ttbpdem.models.REST_AHEAD`, as the exact spatial solver
-does), where the planar model also solves the structure for a step's first contact
-correction only (the later ones move the rail under the wheels by its compliance). On rough track, each response of the fast solver must stay within 0.3 % of the
-exact solver's peak of that series for displacements and forces and 1 % for
-accelerations, and the samples' mean and standard deviation within 0.5 % of theirs
-(issue 20). The cases have approaches long enough that both held regions are
-nonempty, so the two solvers genuinely differ.
+does); the planar model's structure takes a step's first contact correction only (the
+later ones move the rail under the wheels by its compliance), the spatial model
+computes the point compliances by factored products. On rough track, each response of
+the fast solver must stay within 0.3 % of the exact solver's peak of that series for
+displacements and forces and 1 % for accelerations, and the samples' mean and
+standard deviation within 0.5 % of theirs (issue 20). The cases have approaches long
+enough that both held regions are nonempty, so the two solvers genuinely differ.
 """
-
 import numpy as np
 import pytest
 
@@ -137,12 +137,14 @@ def test_spatial_fast_solver_matches_the_exact_one(default_contact_table):
     assert max(errors.values()) < 1e-3
 
 
-@pytest.mark.slow
 def test_spatial_fast_solver_matches_the_exact_one_on_the_3d_bridge(default_contact_table):
-    # two cars on three spans of the 3D bridge
+    # two cars on three spans of the 3D bridge; measured, 3 samples: the wheel unloading
+    # ratio 1.8e-4 of its peak, the wheel force 2.2e-5, the rest below 1.3e-5; the
+    # samples' mean and std 2.3e-4 of theirs
     configs = {solver: case("spatial", 2, 3, solver) for solver in ("exact", "fast")}
     for cfg in configs.values():
         cfg["bridge"]["spatial"]["enabled"] = True
     exact, fast = (spatial.build_model(configs[solver], default_contact_table)
                    for solver in ("exact", "fast"))
-    check_against_exact(spatial, exact, fast, 3, lateral=True)
+    errors = check_against_exact(spatial, exact, fast, 3, lateral=True)
+    assert max(errors.values()) < 1e-3
