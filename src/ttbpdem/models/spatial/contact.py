@@ -56,11 +56,17 @@ from ttbpdem.jit import kernel
 from .structures import Contact, inlined
 from .table import WheelState, lookup
 
-__all__ = ["carrier", "contact_newton", "contact_point", "creep", "directions", "roll_arm",
-           "state_forces", "wheel_forces", "wheel_state"]
+__all__ = ["FAST_NEWTON_TOLERANCE", "carrier", "contact_newton", "contact_point", "creep",
+           "directions", "roll_arm", "state_forces", "wheel_forces", "wheel_state"]
 
 #: The wheel state's indices, short.
 S = WheelState
+
+#: The wheelset Newton's tolerance with ``simulation.solver: fast``, of the contact
+#: iteration's (the exact solver's 1e-3): the outer iteration checks the forces at the
+#: true motion to the contact tolerance either way, and on the paper case it takes as
+#: many iterations (2.94 a step) while the Newtons take a quarter less time.
+FAST_NEWTON_TOLERANCE = 3e-2
 
 
 @kernel
@@ -307,15 +313,15 @@ def contact_newton(contact: Contact, st: np.ndarray, f_app: np.ndarray, comp: np
     shift ``cos(delta) (comp df)_eta - sigma sin(delta) (comp df)_N`` moves the contact
     on the profiles (steeply near the flange). Solves ``N = H(d - (comp df)_N)``
     (Eq. 2) and Kalker's law with those creepages by Newton (the saturation factor
-    frozen in the Jacobian), to ``1e-3 contact.tolerance`` or
-    ``contact.max_iterations``. ``st`` (n_points, N_STATE) and ``f_app``, ``f``
-    (n_points, 4): ``f`` holds the start and receives the result, with the spin
-    moments ``M_zeta`` at the final creepages. ``work`` (4, m) and ``jac`` (m, m) are
-    work arrays.
+    frozen in the Jacobian), to ``1e-3 contact.tolerance`` (with the fast solver
+    :data:`FAST_NEWTON_TOLERANCE` times it) or ``contact.max_iterations``. ``st``
+    (n_points, N_STATE) and ``f_app``, ``f`` (n_points, 4): ``f`` holds the start and
+    receives the result, with the spin moments ``M_zeta`` at the final creepages.
+    ``work`` (4, m) and ``jac`` (m, m) are work arrays.
     """
     n_w = st.shape[0]
     m = 3 * n_w
-    tol = 1e-3 * contact.tolerance
+    tol = (FAST_NEWTON_TOLERANCE if contact.fast else 1e-3) * contact.tolerance
     dfv, cdf, res, eps_w = work[0], work[1], work[2], work[3]
     shear = contact.shear_modulus
     for _ in range(contact.max_iterations):
