@@ -1,16 +1,19 @@
 """``simulation.solver: fast`` against the exact solver (``ttbpdem.models.solve_rows``).
 
 The fast solver holds at rest the track more than ``simulation.window_behind`` behind
-the rear wheelset (before the bridge) and, in the planar model, the track more than
-45 m ahead of the train (:data:`ttbpdem.models.REST_AHEAD`, as the exact spatial solver
-does); the planar model's structure takes a step's first contact correction only (the
-later ones move the rail under the wheels by its compliance), the spatial model
-computes the point compliances by factored products. On rough track, each response of
-the fast solver must stay within 0.3 % of the exact solver's peak of that series for
-displacements and forces and 1 % for accelerations, and the samples' mean and
-standard deviation within 0.5 % of theirs (issue 20). The cases have approaches long
-enough that both held regions are nonempty, so the two solvers genuinely differ.
+the rear wheelset (before the bridge) and more than ``simulation.window_ahead`` ahead of
+the train (the exact solver: the spatial model's 45 m ahead,
+:data:`ttbpdem.models.REST_AHEAD`, nothing of the planar model's); the planar model's
+structure takes a step's first contact correction only (the later ones move the rail
+under the wheels by its compliance), the spatial model computes the point compliances
+by factored products and each wheelset's Newton to a looser tolerance. On rough track,
+each response of the fast solver must stay within 0.3 % of the exact solver's peak of
+that series for displacements and forces and 1 % for accelerations, and the samples'
+mean and standard deviation within 0.5 % of theirs (issue 20). The cases have
+approaches long enough that both held regions are nonempty, so the two solvers
+genuinely differ.
 """
+
 import numpy as np
 import pytest
 
@@ -101,7 +104,7 @@ def test_rest_behind_holds_the_track_left_behind_and_never_the_bridge():
 
 @pytest.mark.parametrize("cars, spans", [(1, 1), (2, 3)])
 def test_planar_fast_solver_matches_the_exact_one(cars, spans):
-    # measured, 6 samples: the wheel force 2.9e-5 (1 car, 1 span) and 2.2e-5 (2 cars, 3
+    # measured, 6 samples: the wheel force 3.4e-5 (1 car, 1 span) and 2.2e-5 (2 cars, 3
     # spans) of its peak, the deck acceleration 9e-7 and 6e-6, the rest below 5e-7; the
     # samples' mean and std 8e-5 and 7e-5 of theirs
     exact = planar.build_model(case("planar", cars, spans, "exact"))
@@ -111,26 +114,30 @@ def test_planar_fast_solver_matches_the_exact_one(cars, spans):
     assert max(errors.values()) < 1e-4
 
 
-def test_planar_window_sweep_the_error_falls_and_the_default_meets_the_tolerance():
+@pytest.mark.parametrize("key, other", [("window_behind", "window_ahead"),
+                                        ("window_ahead", "window_behind")])
+def test_planar_window_sweep_the_error_falls_and_the_default_meets_the_tolerance(key, other):
     # the wheel/rail force, the most sensitive response, of 6 samples on 2 cars and 3
-    # spans; measured 2 m 3.3e-3 (over the tolerance; the samples' mean and std 1.3e-2),
-    # 5 m 8.4e-4, 10 m 2.6e-4, 20 m (the default) 2.2e-5
+    # spans, the other window at 45 m; measured behind 2 m 3.3e-3 (over the tolerance;
+    # the samples' mean and std 1.3e-2), 5 m 8.4e-4, 10 m 2.6e-4, 20 m (the default)
+    # 2.2e-5; ahead 2 m 1.7e-2 (mean and std 2.2e-2), 5 m 8.1e-4, 10 m 1.4e-4, 20 m (the
+    # default) 1.6e-5
     exact_model = planar.build_model(case("planar", 2, 3, "exact"))
     exact = runs(planar, exact_model, 6, lateral=False)
     errors = []
-    for behind in (2.0, 5.0, 10.0, 20.0):
-        model = planar.build_model(case("planar", 2, 3, "fast", window_behind=behind))
+    for window in (2.0, 5.0, 10.0, 20.0):
+        model = planar.build_model(case("planar", 2, 3, "fast", **{key: window, other: 45.0}))
         errors.append(deviation(exact, runs(planar, model, 6, lateral=False),
                                 "wheel_rail_normal_force"))
     assert all(a > b for a, b in zip(errors, errors[1:], strict=False)), errors
     assert errors[0] > TOLERANCE["other"] > 10 * errors[-1]
-    assert load_config()["simulation"]["window_behind"] == 20.0
+    assert load_config()["simulation"][key] == 20.0
 
 
 def test_spatial_fast_solver_matches_the_exact_one(default_contact_table):
     # one tractor on one span of girders; measured, 3 samples: the wheel unloading ratio
-    # (a difference of the wheel force over its static value) 1.5e-4 of its peak, the
-    # wheel force 2.2e-5, the rest below 2e-5 (at 10 m behind 1.4e-3, at 40 m 3e-6)
+    # (a difference of the wheel force over its static value) 1.9e-4 of its peak, the
+    # wheel force 2.5e-5, the rest below 2e-5
     exact = spatial.build_model(case("spatial", 1, 1, "exact"), default_contact_table)
     fast = spatial.build_model(case("spatial", 1, 1, "fast"), default_contact_table)
     errors = check_against_exact(spatial, exact, fast, 3, lateral=True)
@@ -139,8 +146,8 @@ def test_spatial_fast_solver_matches_the_exact_one(default_contact_table):
 
 def test_spatial_fast_solver_matches_the_exact_one_on_the_3d_bridge(default_contact_table):
     # two cars on three spans of the 3D bridge; measured, 3 samples: the wheel unloading
-    # ratio 1.8e-4 of its peak, the wheel force 2.2e-5, the rest below 1.3e-5; the
-    # samples' mean and std 2.3e-4 of theirs
+    # ratio 1.7e-4 of its peak, the wheel force 2.2e-5, the rest below 1.3e-5; the
+    # samples' mean and std 2.2e-4 of theirs
     configs = {solver: case("spatial", 2, 3, solver) for solver in ("exact", "fast")}
     for cfg in configs.values():
         cfg["bridge"]["spatial"]["enabled"] = True

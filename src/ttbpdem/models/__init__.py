@@ -57,10 +57,10 @@ DT_MAX = 1.0e-3
 REST_AHEAD = 45.0
 
 #: ``simulation.solver``: ``exact`` solves every row of the track and bridge that can
-#: move (the planar model all of them, the spatial model all but those ahead of the
-#: train, :func:`active_rows`); ``fast`` also holds the track more than
-#: ``simulation.window_behind`` behind the train at rest (:func:`rest_behind`), and the
-#: planar model the track ahead as the spatial one does (:func:`solve_rows`).
+#: move (the planar model all of them, the spatial model all but those more than
+#: :data:`REST_AHEAD` ahead of the train, :func:`active_rows`); ``fast`` holds the track
+#: more than ``simulation.window_behind`` behind the train (:func:`rest_behind`) and
+#: ``simulation.window_ahead`` ahead of it at rest, in both models (:func:`solve_rows`).
 SOLVERS: tuple[str, ...] = ("exact", "fast")
 
 
@@ -223,8 +223,8 @@ def simulation_settings(config: Mapping[str, Any]) -> dict[str, Any]:
     """The ``simulation`` settings every model reads, checked: ``dt`` (s), ``n_steps``
     (time steps of the run), ``every`` (output steps), ``tol`` (contact tolerance),
     ``iters``, ``gravity`` (m s-2), ``contact`` (the normal contact law: one of the
-    model's ``contact_laws``), ``solver`` (one of :data:`SOLVERS`) and ``behind`` (m,
-    ``simulation.window_behind``)."""
+    model's ``contact_laws``), ``solver`` (one of :data:`SOLVERS`), ``behind`` and
+    ``ahead`` (m, ``simulation.window_behind`` and ``window_ahead``)."""
     sim = config["simulation"]
     dt = float(sim["dt"])
     if not 0 < dt <= DT_MAX:
@@ -253,11 +253,13 @@ def simulation_settings(config: Mapping[str, Any]) -> dict[str, Any]:
     solver = sim.get("solver", "exact")
     if solver not in SOLVERS:
         raise ValueError(f"simulation.solver must be one of {list(SOLVERS)}, got {solver!r}")
-    behind = float(sim.get("window_behind", 20.0))
-    if not behind > 0:
-        raise ValueError(f"simulation.window_behind must be > 0 (m), got {behind}")
+    window = {}
+    for key, default in (("behind", 20.0), ("ahead", 20.0)):
+        window[key] = float(sim.get(f"window_{key}", default))
+        if not window[key] > 0:
+            raise ValueError(f"simulation.window_{key} must be > 0 (m), got {window[key]}")
     return {"dt": dt, "n_steps": n_steps, "every": every, "tol": tol, "iters": iters,
-            "gravity": gravity, "contact": contact, "solver": solver, "behind": behind}
+            "gravity": gravity, "contact": contact, "solver": solver, **window}
 
 
 def uniform_grid(x: np.ndarray, lo: float, hi: float) -> tuple[float, float]:
@@ -365,21 +367,26 @@ def rest_behind(dof_position: np.ndarray, rear: np.ndarray, behind: float) -> np
 
 
 def solve_rows(dof_position: np.ndarray, run: Mapping[str, Any], bridge_length: float,
-               solver: str, behind: float, hold_ahead: bool
-               ) -> tuple[np.ndarray, np.ndarray]:
+               sim: Mapping[str, Any], hold_ahead: bool) -> tuple[np.ndarray, np.ndarray]:
     """The rows ``start, end`` (each (n_steps + 1,), int64) a step solves for: those
     from ``start`` on and below ``end``, the rest held at rest.
 
     ``run`` holds :func:`ttbpdem.models.common.run_settings`' ``x_start``, ``speed``,
-    ``dt``, ``n_steps`` and ``offsets``; ``solver`` is ``simulation.solver``
-    (:data:`SOLVERS`). ``exact`` holds the track ahead (:func:`active_rows`) where
-    ``hold_ahead``, nothing behind; ``fast`` holds both (:func:`rest_behind`).
+    ``dt``, ``n_steps`` and ``offsets``; ``sim`` :func:`simulation_settings`' ``solver``
+    (:data:`SOLVERS`), ``behind`` and ``ahead``. ``exact`` holds the track more than
+    :data:`REST_AHEAD` ahead (:func:`active_rows`) where ``hold_ahead``, nothing behind;
+    ``fast`` the track ``ahead`` ahead and ``behind`` behind (:func:`rest_behind`).
     """
     front = run["x_start"] + run["speed"] * run["dt"] * np.arange(run["n_steps"] + 1)
-    fast = solver == "fast"
+    fast = sim["solver"] == "fast"
     n = np.asarray(dof_position).size
-    end = (active_rows(dof_position, front, bridge_length) if hold_ahead or fast
-           else np.full(front.size, n, dtype=np.int64))
+    behind = sim["behind"]
+    if fast:
+        end = active_rows(dof_position, front, bridge_length, sim["ahead"])
+    elif hold_ahead:
+        end = active_rows(dof_position, front, bridge_length)
+    else:
+        end = np.full(front.size, n, dtype=np.int64)
     start = (rest_behind(dof_position, front - np.max(run["offsets"]), behind) if fast
              else np.zeros(front.size, dtype=np.int64))
     return start, end

@@ -186,8 +186,8 @@ def build_model(config: Mapping[str, Any]) -> Model:
         unsprung = np.concatenate([np.diag(v.mass)[v.wheelset_dofs] for v in vehicles])
         warn_contact_chatter(contact_step(hertz_g, train["static_loads"], unsprung, dt), dt)
     run = common.run_settings(config, sim, len(vehicles))
-    start, end = solve_rows(dofs.position, run, layout.bridge_length(config), sim["solver"],
-                            sim["behind"], hold_ahead=False)
+    start, end = solve_rows(dofs.position, run, layout.bridge_length(config), sim,
+                            hold_ahead=False)
     return Model(
         **run, **train, dof_position=dofs.position, active_start=start, active_end=end,
         solver=sim["solver"],

@@ -382,8 +382,8 @@ def build_model(config: Mapping[str, Any], contact_table: xr.Dataset | None = No
     pair_dofs = np.concatenate([rail[0, :, :5], rail[1, :, :5], rail[0, :, 5:], rail[1, :, 5:]],
                                axis=1)
     run = common.run_settings(config, sim, len(vehicles))
-    start, end = solve_rows(dofs.position, run, layout.bridge_length(config), sim["solver"],
-                            sim["behind"], hold_ahead=True)
+    start, end = solve_rows(dofs.position, run, layout.bridge_length(config), sim,
+                            hold_ahead=True)
     return Model(
         **run, newmark=union_csr(m_mat, c_mat), effective=effective, static=static,
         stiffness=(k_mat.indptr, k_mat.indices, k_mat.data),
