@@ -47,6 +47,7 @@ class Run(NamedTuple):
     speed: float                    # m/s
     x_start: float                  # m, leading wheelset at t = 0
     offsets: np.ndarray             # (n_wheelsets,) m behind the leading one
+    active_start: np.ndarray        # (n_steps + 1,) leading DOFs held at rest in each step
     active_end: np.ndarray          # (n_steps + 1,) leading DOFs solved for in each step
 
 
@@ -96,6 +97,7 @@ class Contact(NamedTuple):
     friction: float                 # <= 0: linear Kalker, else the saturation's mu
     tolerance: float                # N, on every contact force's change
     max_iterations: int
+    fast: bool                      # simulation.solver fast: point_compliance_factored
 
 
 class System(NamedTuple):
@@ -143,8 +145,8 @@ class Wheels(NamedTuple):
     slope: np.ndarray               # (n_wheelsets, 4) their slopes along the track
     irregularity: np.ndarray        # (n_wheelsets, 2, 3) per side: lateral (positive
                                     # left), vertical (positive down), its slope
-    rows: np.ndarray                # (2,) int: lowest rail DOF under the train, and
-                                    # the end of the step's active rows
+    rows: np.ndarray                # (3,) int: lowest rail DOF under the train, the
+                                    # end and the start of the step's active rows
 
 
 class Points(NamedTuple):
@@ -180,6 +182,8 @@ class Work(NamedTuple):
     spreads: np.ndarray             # (n_points, 3, 10)
     dw: np.ndarray                  # (n_points, 3, 5) force directions on the wheelset
     dr: np.ndarray                  # (n_points, 3, 3) and on the rail
+    through_wheelset: np.ndarray    # (n_points, 3, 5) dw through the vehicle's inverse
+    through_rail: np.ndarray        # (n_points, 3, 10) spreads through the rail's block
     jacobian: np.ndarray            # (m, m)
     newton: np.ndarray              # (4, m)
 
@@ -206,7 +210,7 @@ def system(model: Model) -> System:
     """The constant structures of a built model."""
     return System(
         Run(model.n_steps, model.output_every, model.dt, model.speed, model.x_start,
-            model.offsets, model.active_end),
+            model.offsets, model.active_start, model.active_end),
         Track(*model.newmark, EnvelopeFactor(*model.effective), model.midspan_dofs),
         Rails(model.rail_x0, model.rail_element_length, model.rail_dofs,
               model.rail_compliance, model.rail_compliance.shape[1] - 1),
@@ -216,14 +220,14 @@ def system(model: Model) -> System:
         Contact(model.table, model.table_y0, model.table_dy, model.head_height,
                 model.shear_modulus, model.friction,
                 model.contact_tolerance * float(np.max(model.static_loads)),
-                model.max_iterations))
+                model.max_iterations, model.solver == "fast"))
 
 
 def wheels(n_wheelsets: int) -> Wheels:
     """Zeroed :class:`Wheels` of ``n_wheelsets``."""
     return Wheels(np.zeros(n_wheelsets, dtype=np.int64), np.zeros(n_wheelsets),
                   np.zeros((n_wheelsets, 4)), np.zeros((n_wheelsets, 4)),
-                  np.zeros((n_wheelsets, 2, 3)), np.zeros(2, dtype=np.int64))
+                  np.zeros((n_wheelsets, 2, 3)), np.zeros(3, dtype=np.int64))
 
 
 def state(u: np.ndarray, z: np.ndarray, forces: np.ndarray) -> State:
@@ -244,6 +248,7 @@ def state(u: np.ndarray, z: np.ndarray, forces: np.ndarray) -> State:
     work = Work(np.zeros(n), np.zeros(n), np.zeros(n), np.zeros((n_ws, 2, 10)),
                 np.zeros((n_ws, 2, 10)), np.zeros(z.shape[1]), np.zeros((2, 5)), np.zeros(11),
                 np.zeros(4), np.zeros((n_p, 4)), np.zeros(10), np.zeros((n_p, 3, 10)),
-                np.zeros((n_p, 3, 5)), np.zeros((n_p, 3, 3)), np.zeros((m, m)),
+                np.zeros((n_p, 3, 5)), np.zeros((n_p, 3, 3)), np.zeros((n_p, 3, 5)),
+                np.zeros((n_p, 3, 10)), np.zeros((m, m)),
                 np.zeros((4, m)))
     return State(motion, wheels(n_ws), points, work)
