@@ -7,7 +7,7 @@ import pytest
 from scipy.optimize import brentq
 
 from ttbpdem.contact.geometry import (
-    flange_contact_shift,
+    flange_contact_shifts,
     min_gap_contact,
     solve_contact,
     trace_line_contact,
@@ -207,7 +207,7 @@ def test_flange_contact_moves_out_by_half_the_gauge_widening(wheel, rail):
         nominal = resolved_geometry({"wheel_profile": wheel, "rail_profile": rail})
         pair = pair_from_config({"wheel_profile": wheel, "rail_profile": rail,
                                  "gauge": nominal["gauge"] + gauge_widening})
-        return [flange_contact_shift(pair, side, step=1e-4) for side in ("left", "right")]
+        return flange_contact_shifts(pair, step=1e-4)
 
     base, wide = flange(0.0), flange(0.004)
     assert base[0] == base[1] and wide[0] == wide[1]        # the pairs are symmetric

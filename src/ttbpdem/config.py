@@ -221,11 +221,10 @@ def _irregularity_checks(config: Mapping[str, Any]) -> list[str]:
     except ValueError as err:
         problems.append(f"config key 'irregularity.modulation': {err}")
     model = get(config["simulation"]["model"])
-    unused = [c for c in section["components"]
-              if not set(irregularity.rail_variables([c])) & set(model.irregularities)]
+    usable = [c for c in irregularity.COMPONENTS
+              if set(irregularity.rail_variables([c])) & set(model.irregularities)]
+    unused = [c for c in section["components"] if c not in usable]
     if unused:
-        usable = [c for c in irregularity.COMPONENTS
-                  if set(irregularity.rail_variables([c])) & set(model.irregularities)]
         problems.append(f"config key 'irregularity.components': {unused} have no effect on "
                         f"simulation.model {model.name!r}, which reads "
                         f"{list(model.irregularities)}; allowed: {usable}")

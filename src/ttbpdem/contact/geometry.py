@@ -482,21 +482,22 @@ def wheel_contact(pair: PlacedPair, lateral_shift: ArrayLike,
 FLANGE_ANGLE_DEG = 45.0
 
 
-def flange_contact_shift(pair: PlacedPair, side: str, step: float = 2.5e-4
-                         ) -> float | None:
-    """The wheelset's lateral shift (m, its size) that brings the wheel of ``side`` onto
-    its flange: the first of a grid of ``step`` from 0 outwards at which the contact angle
-    of :func:`wheel_contact` reaches :data:`FLANGE_ANGLE_DEG` (the left wheel at positive
-    shifts, the right one at negative); None if none up to 0.03 m.
-    """
-    columns = {"left": 0, "right": 1}
-    if side not in columns:
-        raise ValueError(f"side must be 'left' or 'right', got {side!r}")
-    k = columns[side]
-    y = np.linspace(0.0, 0.03, int(round(0.03 / step)) + 1) * (1.0 if k == 0 else -1.0)
-    angle = np.degrees(np.arctan(np.abs(wheel_contact(pair, y)[0].slope[:, k])))
-    reached = np.flatnonzero(angle >= FLANGE_ANGLE_DEG)
-    return float(abs(y[reached[0]])) if reached.size else None
+def flange_contact_shifts(pair: PlacedPair, step: float = 2.5e-4
+                          ) -> tuple[float | None, float | None]:
+    """The wheelset's lateral shifts (m, their size) that bring the left and the right
+    wheel onto its flange: the first of a grid of ``step`` from 0 outwards (the left
+    wheel at positive shifts, the right one at negative) at which the contact angle of
+    :func:`wheel_contact` reaches :data:`FLANGE_ANGLE_DEG`; None where none is up to
+    0.03 m. One :func:`wheel_contact` over both directions."""
+    half = np.linspace(0.0, 0.03, int(round(0.03 / step)) + 1)
+    y = np.concatenate([half, -half])
+    slope = wheel_contact(pair, y)[0].slope
+    out = []
+    for k, rows in enumerate((slice(0, half.size), slice(half.size, None))):
+        angle = np.degrees(np.arctan(np.abs(slope[rows, k])))
+        reached = np.flatnonzero(angle >= FLANGE_ANGLE_DEG)
+        out.append(float(half[reached[0]]) if reached.size else None)
+    return out[0], out[1]
 
 
 def flange_zone(pair: PlacedPair, lateral_shift: ArrayLike, threshold: float = 3.0e-3,

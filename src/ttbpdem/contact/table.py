@@ -27,7 +27,7 @@ from .geometry import (
     REGIONS,
     SIDES,
     ContactGeometry,
-    flange_contact_shift,
+    flange_contact_shifts,
     flange_zone,
     trace_line_contact,
     wheel_contact,
@@ -76,9 +76,9 @@ def _check_amplitudes(shifts: np.ndarray, amplitudes: np.ndarray) -> None:
 
 def _check_flange_reach(pair: PlacedPair, shifts: np.ndarray) -> None:
     """The tabulated shifts reach each wheel's flange contact, so a run's wheelset stays
-    within the table up to the flange (:func:`~ttbpdem.contact.geometry.flange_contact_shift`)."""
-    for side, key, sign in (("left", "max", 1.0), ("right", "min", -1.0)):
-        flange = flange_contact_shift(pair, side)
+    within the table up to the flange (:func:`~ttbpdem.contact.geometry.flange_contact_shifts`)."""
+    for side, key, sign, flange in zip(("left", "right"), ("max", "min"), (1.0, -1.0),
+                                       flange_contact_shifts(pair), strict=True):
         if flange is None:
             raise ValueError(f"contact: the {side} wheel does not reach its flange within "
                              f"0.03 m of wheelset shift (contact.gauge against "
