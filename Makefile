@@ -3,6 +3,7 @@ VENV ?= .venv
 PYTHON ?= python3
 CORES ?= 2
 CONFIG ?= config/config.yaml
+REPORT ?= results/report.html
 LOCK ?= requirements.lock
 BIN := $(abspath $(VENV))/bin
 export PATH := $(BIN):$(PATH)
@@ -32,25 +33,29 @@ lock:  ## refresh requirements.lock: the newest versions pyproject.toml allows, 
 	  $(VENV)-lock/bin/python -m pip freeze --exclude-editable; } > $(LOCK)
 	rm -rf $(VENV)-lock
 
-run: $(VENV)/.installed  ## set up and run the default workflow on $(CORES) cores
+run: $(VENV)/.installed  ## set up, run the default workflow on $(CORES) cores, write its report
 	$(BIN)/snakemake --cores $(CORES) --configfile $(CONFIG)
+	$(BIN)/snakemake --cores 1 --configfile $(CONFIG) --report $(REPORT)
 
 test: $(VENV)/.installed  ## set up and run the test suite
 	$(BIN)/python -m pytest -q
 
 smoke: $(VENV)/.installed  ## the 2-core smoke workflows of CI, planar and spatial
-	$(BIN)/snakemake --cores 2 --configfile config/ci.yaml
+	$(BIN)/snakemake --cores 2 --configfile config/planar.yaml config/ci.yaml
 	$(BIN)/snakemake --cores 2 --configfile config/spatial-ci.yaml
 
 lint: $(VENV)/.installed
 	$(BIN)/snakemake --lint
 	$(BIN)/ruff check src tests benchmarks
 
-report: $(VENV)/.installed
-	$(BIN)/snakemake --cores 1 --configfile $(CONFIG) --report results/report.html
+report: $(VENV)/.installed  ## Snakemake's report of a finished run, every figure with its caption
+	$(BIN)/snakemake --cores 1 --configfile $(CONFIG) --report $(REPORT)
 
-bench: $(VENV)/.installed  ## seconds per sample and samples per second (not a test)
+bench: $(VENV)/.installed  ## seconds per sample and samples per second (not a test): the default, both paper cases
 	$(BIN)/python benchmarks/bench_simulate.py
+	$(BIN)/python benchmarks/bench_simulate.py --samples 5 --solver fast config/config.yaml config/planar.yaml config/paper-planar.yaml
+	$(BIN)/python benchmarks/bench_simulate.py --samples 5 --solver exact config/config.yaml config/planar.yaml config/paper-planar.yaml
+	$(BIN)/python benchmarks/bench_simulate.py --samples 3 config/config.yaml config/paper.yaml
 
 clean:
 	rm -rf results .snakemake

@@ -15,7 +15,7 @@ stages, then:
 Usage: ``python benchmarks/bench_simulate.py [--samples N] [--workers W] [--solver S]
 [CONFIG ...]``; config files as for :func:`ttbpdem.config.load_config` (none: the
 embedded default; later files override earlier ones, e.g. ``config/config.yaml
-config/paper-planar.yaml``); ``--solver`` overrides their ``simulation.solver``
+config/planar.yaml config/paper-planar.yaml``); ``--solver`` overrides their ``simulation.solver``
 (``exact`` or ``fast``).
 """
 

@@ -10,8 +10,9 @@ another CPU differs by BLAS rounding; ``tests/`` compare those at a tolerance).
 
 Usage: ``python benchmarks/bit_identity.py REF [--samples N] [CONFIG ...]`` with ``REF``
 a git commit (checked out into a temporary worktree); configs as for
-:func:`ttbpdem.config.load_config`, each over ``config/config.yaml`` (none:
-``config/ci.yaml`` and ``config/spatial-ci.yaml``). Exit status 1 if any array differs.
+:func:`ttbpdem.config.load_config`, each over ``config/config.yaml``, files joined by ``+``
+(none: ``config/planar.yaml+config/ci.yaml`` and ``config/spatial-ci.yaml``). Exit
+status 1 if any array differs.
 """
 
 from __future__ import annotations
@@ -68,7 +69,8 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("ref", help="the earlier commit")
     parser.add_argument("configs", nargs="*",
-                        default=["config/ci.yaml", "config/spatial-ci.yaml"])
+                        default=["config/planar.yaml+config/ci.yaml",
+                                 "config/spatial-ci.yaml"])
     parser.add_argument("--samples", type=int, default=4)
     args = parser.parse_intermixed_args()
     failed = False
@@ -78,7 +80,8 @@ def main() -> int:
                        check=True, cwd=ROOT, capture_output=True)
         try:
             for config in args.configs:
-                cfg = ",".join(str((ROOT / c).resolve()) for c in ("config/config.yaml", config))
+                cfg = ",".join(str((ROOT / c).resolve())
+                               for c in ("config/config.yaml", *config.split("+")))
                 old = run(tree / "src", cfg, args.samples, Path(tmp) / "old.npz")
                 new = run(ROOT / "src", cfg, args.samples, Path(tmp) / "new.npz")
                 if old.keys() != new.keys():

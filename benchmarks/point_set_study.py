@@ -27,12 +27,12 @@ columns, Carmichael ``lambda(400) = 20``); ``adapted`` at ``n = 400`` with
 
 The case
 --------
-``config/config.yaml`` + ``config/spatial.yaml`` cut down to about 0.29 s a sample on
+The default (``config/config.yaml``) cut down to about 0.29 s a sample on
 one core: one tractor at 250 km/h over one 32 m span of the vertical girder
 (``bridge.spatial.enabled: false``; the lateral responses of interest are the
 vehicle's and the wheel/rail contact's, which the 3D bridge changes little and which
 cost twice as much on it), 30 m approach (the 20 m lateral ramp inside it),
-``chinese_high_speed`` spectrum, ``contact_tolerance`` 1e-6. Responses: car-body
+``chinese_high_speed`` spectrum, ``contact_tolerance`` 1e-6, the exact solver. Responses: car-body
 lateral acceleration, wheel/rail lateral force, contact position on the rail, Q/P
 (wheelset 1 left) and the lateral displacement of wheelset 1.
 
@@ -124,7 +124,7 @@ from ttbpdem.mcm import mcm_response, sampling_error  # noqa: E402
 from ttbpdem.models import build, get  # noqa: E402
 from ttbpdem.pdem import density_moments, pdem_response  # noqa: E402
 
-BASE = ("config/config.yaml", "config/spatial.yaml")
+BASE = ("config/config.yaml",)
 RESPONSES = {
     "carbody1_lateral_acceleration": {"variable": "carbody_lateral_acceleration", "vehicle": 1},
     "wheel1_left_lateral_force": {"variable": "wheel_rail_lateral_force", "vehicle": 1,
@@ -151,7 +151,7 @@ def case_config(n_harmonics: int, lattice: str = "cbc", n_points: int = 401,
     overrides = {
         "train": {"composition": ["tractor"]},
         "bridge": {"n_spans": 1, "spatial": {"enabled": False}},
-        "simulation": {"start_before_bridge": 30.0},
+        "simulation": {"start_before_bridge": 30.0, "solver": "exact"},  # as measured
         "irregularity": {"n_harmonics": n_harmonics},
         # torus cells: P = 1/n exactly; the auxiliary sample is only a check, keep it small
         "points": {"lattice": lattice, "n_points": n_points, "voronoi_samples": 4000,

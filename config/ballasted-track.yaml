@@ -3,7 +3,8 @@
 # The values are typical of that model as quoted in the secondary literature and are NOT
 # checked against the paper's table; the shear coupling between neighbouring ballast
 # masses of that model is not represented. All values per rail and support.
-# Use:  snakemake --cores 2 --configfile config/config.yaml config/ballasted-track.yaml
+# Use over either model:  snakemake --cores 2 --configfile config/ballasted-track.yaml
+#   (the spatial default), or --configfile config/planar.yaml config/ballasted-track.yaml
 study:
   name: ballasted-track
   results: results/ballasted-track

@@ -1,5 +1,6 @@
 # 2-core smoke run for CI: every stage on a short train and a single span, in seconds.
-# Overrides config/config.yaml (Snakemake merges --configfile files in order).
+# The planar model: over config/planar.yaml (Snakemake merges --configfile files in order,
+# after config/config.yaml):  snakemake --cores 2 --configfile config/planar.yaml config/ci.yaml
 study:
   name: ci-smoke
   results: results/ci

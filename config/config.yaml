@@ -1,6 +1,10 @@
-# Embedded default configuration: the paper's case (Yu & Mao 2017) on the planar model,
-# shortened to run in a few minutes on 2 cores: a 4-car train (the paper runs 8, see
-# config/paper-planar.yaml) starting 50 m before the three 32 m spans. SI units throughout.
+# Embedded default configuration: the paper's spatial case (Yu & Mao 2017, Sec. 4), shortened
+# to run through every stage in a few minutes on 2 cores: a tractor and a trailer at 250 km/h
+# over the three 32 m spans of the 3D bridge (girders in vertical and lateral bending and
+# torsion, bearings, piers; the track at e = 2.5 m), the 38-DOF vehicles on two 3D rails with
+# the random wheel/rail contact (LMA on CHN60, Hertz and Kalker), all four irregularity
+# components. The paper's full case is config/paper.yaml; the planar (vertical) model's
+# default is config/planar.yaml over this file. SI units throughout.
 # Every key is documented in workflow/schemas/config.schema.yaml.
 
 study:
@@ -9,11 +13,12 @@ study:
   seed: 20170415
 
 points:
-  n_points: 401                 # NTM good-lattice points for PDEM: against a 10,000-sample MCM the
-                                # car-body std is within 1.4 % with 401 points, 3.4 % with 199
+  n_points: 401                 # NTM good-lattice points for PDEM (prime: every Korobov vector is a
+                                # candidate); the lateral forces need them (docs/verification.md,
+                                # "The default run": 101 or 211 points put their std 30 % off)
   lattice: adapted              # generating vector that integrates the run's irregularity best
   n_candidates: 0               # random candidates besides every Korobov vector: none needed for a prime
-                                # count (401 points: Korobov H = 110 wins); the centred L2 discrepancy
+                                # count; the centred L2 discrepancy
   score_filters:                # hardly predicts that error (see ttbpdem.points)
     - {window: 0.0, derivative: 0}    # the profile
     - {window: 20.0, derivative: 0}   # 20 m moving average: what a car body follows
@@ -24,13 +29,14 @@ points:
   cell_topology: torus
   voronoi_samples: 200000
   mcm:
-    n_samples: 2000
+    n_samples: 400
     method: random
 
 irregularity:
-  spectrum: german_low_interference
-  components: [vertical_profile]   # the planar model rides on the mean profile (Eq. 33)
-  n_harmonics: 8                # cosines per component: dims = 2 * n_harmonics * n_components
+  spectrum: chinese_high_speed  # German low interference at 250 km/h throws some samples onto the
+                                # flange, which needs a shorter dt (README, spatial)
+  components: [vertical_profile, cross_level, alignment, gauge]
+  n_harmonics: 2                # cosines per component: dims = 2 * n_harmonics * n_components = 16
   band: [0.04, 3.14]            # rad/m
   partition: logarithmic        # equal-ratio sub-intervals: near-Gaussian samples (excess kurtosis -0.4 against 2.4 for uniform, N = 8)
   dx: 0.25
@@ -42,7 +48,7 @@ irregularity:
 
 train:
   speed_kmh: 250.0
-  composition: [tractor, trailer, trailer, tractor]
+  composition: [tractor, trailer]   # the paper's 8 cars: config/paper.yaml
   vehicle_types:                # Table 2; every k and c per side (planar model: 2 k1z per axle, 2 k2z per bogie)
     tractor:
       {Mc: 48000.0, Jcx: 115000.0, Jcy: 2.7e+6, Jcz: 2.7e+6, Mt: 3200.0, Jtx: 3200.0, Jty: 6800.0,
@@ -83,7 +89,7 @@ bridge:
   damping_ratio: 0.05
   elements_per_span: 16
   spatial:                      # 3D girders, bearings, piers (ttbpdem.bridge3d; paper Sec. 2.4, Figs. 7, 9)
-    enabled: false              # true: the spatial model's track on this bridge (else the vertical girders)
+    enabled: true               # the spatial model's track on this bridge (false: on the vertical girders)
     mid_section: {A: 8.89, Iy: 10.95, Iz: 85.90, GIt: 2.898e+11}    # Fig. 9 section 2-2: m2, m4, m4, G It N m2
     end_section: {A: 12.95, Iy: 15.23, Iz: 99.45, GIt: 3.456e+11}   # Fig. 9 section 1-1, at the supports
     taper_length: 16.0          # m: end to mid section linearly over this length from each support
@@ -123,15 +129,16 @@ bridge:
         torsional_stiffness: 1.0e+13          # N m/rad, about z
 
 simulation:
-  model: planar
+  model: spatial                # or planar (config/planar.yaml): 10-DOF vehicles on one vertical rail
+  solver: fast                  # or exact, the reference: docs/performance.md, "The fast solver"
   dt: 1.0e-3
   output_every: 5
-  start_before_bridge: 50.0
+  start_before_bridge: 30.0
   exit_margin: 0.0
-  contact_tolerance: 1.0e-8
+  contact_tolerance: 1.0e-6     # 0.16 N on a 157 kN axle: two contact iterations a step, not three
   max_iterations: 50
   gravity: 9.81
-  contact: hertz                # or rigid: the wheels follow the rail (planar model)
+  contact: hertz                # planar model: or rigid, the wheels follow the rail
 
 contact:
   wheel_profile: lma
@@ -156,11 +163,10 @@ deterministic:
   n_modes: 6                    # lowest track-bridge frequencies in deterministic.nc (ttbpdem modes)
 
 speed_sweep:                    # smooth track, dynamic coefficient against speed (Fig. 19)
-  speeds_kmh: [100, 125, 150, 175, 200, 225, 250, 275, 300, 325, 350, 375, 400,
-               425, 450, 475, 500, 525, 550, 575, 600]
+  speeds_kmh: [150, 200, 250, 300]
 
 responses:                      # analysed by pdem, mcm and compare; the name is the file name
-  carbody3_displacement: {variable: carbody_vertical_displacement, vehicle: 3}
+  carbody2_displacement: {variable: carbody_vertical_displacement, vehicle: 2}
   span1_deflection: {variable: bridge_midspan_deflection, span: 1}
   span1_acceleration:           # limits: failure probabilities in reliability.nc (m s-2 here)
     variable: bridge_midspan_acceleration
@@ -170,24 +176,31 @@ responses:                      # analysed by pdem, mcm and compare; the name is
         value: 5.0
         kind: abs
         description: "EN 1990:2002/A1:2005 Annex A2, A2.4.4.2.1(4): peak deck acceleration, direct fastened track, 5 m s-2"
-  carbody4_acceleration:
+  carbody2_acceleration:
     variable: carbody_vertical_acceleration
-    vehicle: 4
+    vehicle: 2
     limits:
       comfort_very_good: {value: 1.0, kind: abs, description: "EN 1990 A2.4.4.3.2, Table A2.9: vertical car-body acceleration b_v, very good comfort"}
       comfort_good: {value: 1.3, kind: abs, description: "EN 1990 A2.4.4.3.2, Table A2.9: b_v, good comfort"}
       comfort_acceptable: {value: 2.0, kind: abs, description: "EN 1990 A2.4.4.3.2, Table A2.9: b_v, acceptable comfort"}
-  wheel1_left_force:
-    variable: wheel_rail_normal_force
+  carbody2_lateral_acceleration: {variable: carbody_lateral_acceleration, vehicle: 2}
+  wheel1_left_lateral_force: {variable: wheel_rail_lateral_force, vehicle: 1, wheelset: 1, side: left}
+  wheel1_left_contact_position: {variable: contact_position_on_rail, vehicle: 1, wheelset: 1, side: left}
+  wheel1_left_derailment:
+    variable: derailment_coefficient
     vehicle: 1
     wheelset: 1
     side: left
-    peak: min
     limits:
-      unloading_ratio_0.6:      # N: 40 % of the static wheel load 78.48 kN
-        value: 3.139e+4
-        kind: min
-        description: "wheel unloading dQ/Q0 <= 0.6 (EN 14363; GB 5599 allowable limit): Q >= 0.4 Q0"
+      derailment_0.8: {value: 0.8, kind: max, description: "derailment coefficient Q/P <= 0.8 (EN 14363 (Y/Q) limit; GB 5599 / TB 10621 high-speed limit)"}
+  wheel1_left_unloading:
+    variable: wheel_unloading_ratio
+    vehicle: 1
+    wheelset: 1
+    side: left
+    limits:
+      unloading_0.6: {value: 0.6, kind: max, description: "wheel unloading dQ/Q0 <= 0.6 (EN 14363; GB 5599 allowable limit)"}
+  wheelset1_lateral: {variable: wheelset_lateral_displacement, vehicle: 1, wheelset: 1}
 
 pdem:
   n_cells: 300
@@ -201,5 +214,5 @@ mcm:
   kde_bandwidth: scott
 
 dask:
-  batch_size: 1000                # few large batches: each Dask start-up and model build costs ~15 s
+  batch_size: 401               # few large batches: each Dask start-up and model build costs seconds
   scheduler_address: null

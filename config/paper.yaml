@@ -1,52 +1,35 @@
-# The paper's spatial case (Yu & Mao 2017, Sec. 4): 8 cars at 250 km/h starting 100 m
-# before the three 32 m spans of the 3D bridge (girders with vertical and lateral bending
-# and torsion, bearings, piers; the track at e = 2.5 m), all four irregularity components,
-# 401 PDEM points (the paper's 400 and one: a prime, see points) and 9999 MCM samples:
-# about 6 s a sample on one core (10,400 samples: 18 h on one core), so run it in parts or on
-# a cluster (profiles/slurm).
+# The paper's spatial case (Yu & Mao 2017, Sec. 4): the default (config/config.yaml) with the
+# paper's 8 cars at 250 km/h starting 100 m before the three 32 m spans of the 3D bridge,
+# all four irregularity components with 5 harmonics each (40 dimensions), 401 PDEM points
+# (the paper's 400 and one: a prime, see points) and 9999 MCM samples: about 5 s a sample
+# on one core with the default's fast solver (10,400 samples: 14 h on one core), so run it
+# in parts or on a cluster (profiles/slurm).
 # Use on top of the default:
-#   snakemake --cores 2 --configfile config/config.yaml config/paper.yaml
-# make bench CONFIG="config/config.yaml config/paper.yaml" times one sample.
+#   snakemake --cores 2 --configfile config/paper.yaml
+# make bench times its samples.
 study:
   name: paper
   results: results/paper
 points:
   n_points: 401                 # prime: every Korobov vector is a candidate (none of n = 400 has 40
-  lattice: adapted              # distinct columns); the one that integrates the run's irregularity
+                                # distinct columns); the one that integrates the run's irregularity
                                 # best kept the lateral responses' std within 1.2 x MCM's own bound in 40
                                 # and 80 dimensions; CBC 400 1.9 x, Korobov 3.7 x (README, spatial)
   mcm:
     n_samples: 9999
 irregularity:
-  spectrum: chinese_high_speed  # German low interference at 250 km/h throws some samples onto
-                                # the flange, which needs a shorter dt (see README, spatial)
-  components: [vertical_profile, cross_level, alignment, gauge]
-  n_harmonics: 5                # 40 dimensions
+  n_harmonics: 5                # 40 dimensions; the default's Chinese spectrum (German low
+                                # interference at 250 km/h throws some samples onto the flange)
 train:
   composition: [tractor, trailer, trailer, trailer, trailer, trailer, trailer, tractor]
-bridge:
-  spatial: {enabled: true}
 simulation:
-  model: spatial
-  contact_tolerance: 1.0e-6     # 0.16 N on a 157 kN axle: two contact iterations a step, not three
   start_before_bridge: 100.0
 dask:
   batch_size: 200
-responses:
+speed_sweep:                    # smooth track, dynamic coefficient against speed (Fig. 19)
+  speeds_kmh: [100, 125, 150, 175, 200, 225, 250, 275, 300, 325, 350, 375, 400,
+               425, 450, 475, 500, 525, 550, 575, 600]
+responses:                      # the default's, and the middle cars'
+  carbody3_displacement: {variable: carbody_vertical_displacement, vehicle: 3}
+  carbody4_acceleration: {variable: carbody_vertical_acceleration, vehicle: 4}
   carbody4_lateral_acceleration: {variable: carbody_lateral_acceleration, vehicle: 4}
-  wheel1_left_contact_position: {variable: contact_position_on_rail, vehicle: 1, wheelset: 1, side: left}
-  wheel1_left_lateral_force: {variable: wheel_rail_lateral_force, vehicle: 1, wheelset: 1, side: left}
-  wheel1_left_derailment:
-    variable: derailment_coefficient
-    vehicle: 1
-    wheelset: 1
-    side: left
-    limits:
-      derailment_0.8: {value: 0.8, kind: max, description: "derailment coefficient Q/P <= 0.8 (EN 14363 (Y/Q) limit; GB 5599 / TB 10621 high-speed limit)"}
-  wheel1_left_unloading:
-    variable: wheel_unloading_ratio
-    vehicle: 1
-    wheelset: 1
-    side: left
-    limits:
-      unloading_0.6: {value: 0.6, kind: max, description: "wheel unloading dQ/Q0 <= 0.6 (EN 14363; GB 5599 allowable limit)"}

@@ -39,21 +39,21 @@ BAD = {
                               ["track.fastener.stiffness", "-32500000.0", "> 0"]),
     "modulation_reversed": ("irregularity: {modulation: {start: 50.0, end: 10.0}}",
                             ["irregularity.modulation", "50.0", "10.0"]),
-    "component_the_model_ignores": ("irregularity: {components: [alignment]}",
-                                    ["irregularity.components", "alignment", "'planar'",
-                                     "allowed: ['vertical_profile', 'cross_level']"]),
-    "planar_on_the_3d_bridge": ("bridge: {spatial: {enabled: true}}",
-                                ["bridge.spatial.enabled", "planar"]),
     "overhangs_inconsistent": ("train: {vehicle_types: {trailer: {front_overhang: 1.0, "
                                "rear_overhang: 1.0}}}",
                                ["train.vehicle_types.trailer", "front_overhang", "must equal L"]),
 }
 
-SPATIAL_CI, SPATIAL = ROOT / "config/spatial-ci.yaml", ROOT / "config/spatial.yaml"
+SPATIAL_CI, SPATIAL = ROOT / "config/spatial-ci.yaml", ROOT / "config/config.yaml"
+PLANAR = ROOT / "config/planar.yaml"
 # id: (the base file over config/config.yaml, YAML over it, fragments both doors' messages
-# hold): the spatial model's constraints, each of which once passed both doors and failed
-# in a job
-BAD_SPATIAL = {
+# hold): each model's constraints, each of which once passed both doors and failed in a job
+BAD_MODEL = {
+    "component_the_model_ignores": (PLANAR, "irregularity: {components: [alignment]}",
+                                    ["irregularity.components", "alignment", "'planar'",
+                                     "allowed: ['vertical_profile', 'cross_level']"]),
+    "planar_on_the_3d_bridge": (PLANAR, "bridge: {spatial: {enabled: true}}",
+                                ["bridge.spatial.enabled", "planar"]),
     "taper_beyond_half_span": (SPATIAL, "bridge: {spatial: {taper_length: 25.0}}",
                                ["bridge.spatial.taper_length", "25.0", "16.0"]),
     "rayleigh_modes_repeated": (SPATIAL, "bridge: {spatial: {rayleigh_modes: [1, 1]}}",
@@ -134,9 +134,9 @@ def test_both_doors_refuse_naming_the_key(tmp_path, results, capsys, text, fragm
             assert fragment in message, f"{door}: {fragment!r} not in {message}"
 
 
-@pytest.mark.parametrize("base, text, fragments", BAD_SPATIAL.values(), ids=BAD_SPATIAL.keys())
-def test_both_doors_refuse_the_spatial_models_constraints(tmp_path, results, capsys, base, text,
-                                                         fragments):
+@pytest.mark.parametrize("base, text, fragments", BAD_MODEL.values(), ids=BAD_MODEL.keys())
+def test_both_doors_refuse_each_models_constraints(tmp_path, results, capsys, base, text,
+                                                  fragments):
     bad = tmp_path / "bad.yaml"
     bad.write_text(text + "\n")
     files = (str(base), results, str(bad))
@@ -181,8 +181,9 @@ def test_both_doors_accept_numbers_yaml_reads_as_text(tmp_path, results, capsys)
 
 
 def test_the_cli_reads_the_default_config_first_as_snakemake_does(capsys):
-    # config/ci.yaml overrides config/config.yaml; Snakemake runs it as the only --configfile
-    code, message = _cli(capsys, str(ROOT / "config/ci.yaml"))
+    # config/spatial-ci.yaml overrides config/config.yaml; Snakemake runs it as the only
+    # --configfile
+    code, message = _cli(capsys, str(SPATIAL_CI))
     assert code == 0, message
 
 

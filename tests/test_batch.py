@@ -19,7 +19,8 @@ import pytest
 
 from ttbpdem import stages
 from ttbpdem.batch import SINGLE_THREAD_ENV, ClusterError, SampleFailure, batch_slices, map_samples
-from ttbpdem.config import load_config
+
+from configs import planar_config
 
 RESPONSES = ("bridge_midspan_deflection", "wheel_rail_normal_force",
              "carbody_vertical_acceleration")
@@ -27,7 +28,7 @@ RESPONSES = ("bridge_midspan_deflection", "wheel_rail_normal_force",
 
 @pytest.fixture(scope="module")
 def small():
-    cfg = load_config(overrides={
+    cfg = planar_config(overrides={
         "points": {"n_points": 7, "voronoi_samples": 5000, "mcm": {"n_samples": 3}},
         "irregularity": {"n_harmonics": 2},
         "train": {"composition": ["tractor"]},

@@ -7,11 +7,13 @@ import pytest
 
 from ttbpdem.bridge import simply_supported_frequency
 from ttbpdem.bridge3d import bridge_modes, deck_attachment, deck_named_modes, spatial_bridge
-from ttbpdem.config import ConfigError, load_config
+from ttbpdem.config import ConfigError
 from ttbpdem.models import get
 from ttbpdem.modes import model_modes
 
-BRIDGE = load_config()["bridge"]
+from configs import planar_config
+
+BRIDGE = planar_config()["bridge"]
 
 #: Yu & Mao (2017) Table 1: frequency (Hz) and what the name must say. The paper's
 #: "Beam, longitudinal bending" of mode 5 is bending in the longitudinal (vertical)
@@ -179,9 +181,9 @@ def test_pier_layouts_and_bad_values():
     with pytest.raises(ValueError, match="mass_per_length"):
         spatial_bridge(BRIDGE, track_mass_per_length=2e4)
     with pytest.raises(ConfigError, match="bridge.spatial.bearing"):
-        load_config(overrides={"bridge": {"spatial": {"bearing": {"kbbz": 1e9}}}})
+        planar_config(overrides={"bridge": {"spatial": {"bearing": {"kbbz": 1e9}}}})
     with pytest.raises(ConfigError, match="sliding_end"):
-        load_config(overrides={"bridge": {"spatial": {"bearing": {"sliding_end": "both"}}}})
+        planar_config(overrides={"bridge": {"spatial": {"bearing": {"sliding_end": "both"}}}})
 
 
 def test_coupled_modes_on_the_3d_bridge_are_named_as_the_bridges_own(default_contact_table):
@@ -189,7 +191,7 @@ def test_coupled_modes_on_the_3d_bridge_are_named_as_the_bridges_own(default_con
     # lowest modes are the bridge's 6 lowest, each with > 90 % of its kinetic energy in
     # the girders (all six DOFs of their nodes), named as the bridge alone names its own
     # (describe_mode); the plain track-bridge modes are the same modes
-    config = load_config(overrides={
+    config = planar_config(overrides={
         "train": {"composition": ["tractor"]},
         "bridge": {"n_spans": 1, "spatial": {"enabled": True}},
         "simulation": {"model": "spatial", "start_before_bridge": 30.0},

@@ -8,6 +8,8 @@ from snakemake.utils import validate as snakemake_validate
 
 from ttbpdem.config import ConfigError, default_config_path, load_config, validate_config
 
+from configs import planar_config
+
 
 @pytest.fixture(scope="module")
 def raw():
@@ -103,9 +105,9 @@ def test_snakemake_validates_the_same_schema(raw):
 
 
 def test_null_response_removes_an_inherited_one():
-    cfg = load_config(overrides={"train": {"composition": ["tractor"]},
-                                 "responses": {"carbody3_displacement": None,
-                                               "carbody4_acceleration": None}})
+    cfg = planar_config(overrides={"train": {"composition": ["tractor"]},
+                                   "responses": {"carbody3_displacement": None,
+                                                 "carbody4_acceleration": None}})
     assert "carbody3_displacement" not in cfg["responses"]
     assert "span1_deflection" in cfg["responses"]
 
@@ -146,8 +148,8 @@ def test_model_parameter_ranges_are_checked_at_validation(raw):
            "track mass")
 
 
-def test_response_of_another_model_is_refused(raw):
-    _check(raw, lambda c: c["responses"].update(
+def test_response_of_another_model_is_refused():
+    _check(planar_config(), lambda c: c["responses"].update(
         lat={"variable": "carbody_lateral_acceleration", "vehicle": 1}),
         "responses.lat.variable", "carbody_vertical_displacement")
 

@@ -148,5 +148,5 @@ def _planned(tmp_path, *configs: str) -> dict[str, int]:
 def test_the_rule_is_planned_only_for_a_contact_position_response(tmp_path):
     spatial = _planned(tmp_path, "config/config.yaml", "config/spatial-ci.yaml")
     assert spatial["contact_position_figure"] == 1
-    planar = _planned(tmp_path, "config/config.yaml", "config/ci.yaml")
+    planar = _planned(tmp_path, "config/config.yaml", "config/planar.yaml", "config/ci.yaml")
     assert "contact_position_figure" not in planar and "response_figures" in planar

@@ -28,9 +28,11 @@ from ttbpdem.models import build, get
 from ttbpdem.modes import Modes, bridge_modes, matched_modes, model_modes
 from ttbpdem.track import bridge_track_mass
 
+from configs import planar_config
+
 ROOT = Path(__file__).resolve().parents[1]
-CASES = {"planar, 3 spans": ["config/config.yaml"],
-         "planar, config/ci.yaml": ["config/config.yaml", "config/ci.yaml"],
+CASES = {"planar, 3 spans": ["config/config.yaml", "config/planar.yaml"],
+         "planar, config/ci.yaml": ["config/config.yaml", "config/planar.yaml", "config/ci.yaml"],
          "spatial, config/spatial-ci.yaml": ["config/config.yaml", "config/spatial-ci.yaml"]}
 #: The test's tolerance on a modal damping ratio: 0.05 percentage points.
 TOLERANCE = 5e-4
@@ -122,7 +124,7 @@ def test_girders_alone_give_the_reference_modes_exactly_the_ratio():
     # with the track's dampers off, the only damping is the girders' Rayleigh damping,
     # fitted to the two reference modes: their ratio is the configured one to the
     # eigensolver's accuracy
-    config = load_config(ROOT / "config/config.yaml", ROOT / "config/ci.yaml")
+    config = planar_config("config/ci.yaml")
     config["track"]["fastener"]["damping"] = 0.0
     for layer in config["track"]["layers"]:
         layer["damping"] = 0.0
@@ -161,7 +163,7 @@ def test_free_decay_after_the_train_has_left_has_the_configured_damping(name,
     kind = "planar" if name == "planar" else "spatial"
     spatial = ({"spatial": {"enabled": True, "rayleigh_modes": [1, 3]}}
                if name == "spatial, 3D bridge" else {})
-    config = load_config(ROOT / "config/config.yaml", overrides={
+    config = planar_config(overrides={
         "train": {"composition": ["tractor"]}, "bridge": {"n_spans": 1, **spatial},
         "track": {"margin": 10.0}, "responses": {"carbody3_displacement": None,
                                                 "carbody4_acceleration": None},

@@ -1,6 +1,7 @@
 """The cases of config/examples/ give the numbers their comments state.
 
-Each example is loaded on top of config/config.yaml as the CLI and Snakemake do, and its
+Each example is loaded on top of config/config.yaml and config/planar.yaml as the CLI and
+Snakemake do, and its
 deterministic stage is run (the smooth-track run, its static reference and the modes).
 The expected values and their sources are in each example's header.
 """
@@ -16,7 +17,7 @@ from ttbpdem.config import load_config
 ROOT = Path(__file__).parents[1] / "config"
 AVE = ROOT / "examples" / "ave-s103-50m-girder.yaml"
 
-#: example files (over config/config.yaml) -> largest static mid-span deflection (m),
+#: example files (over config/planar.yaml) -> largest static mid-span deflection (m),
 #: first frequency of the track and bridge (Hz), static wheel loads (N) of the train's
 #: vehicle types in composition order (None: not checked)
 CASES = {
@@ -36,7 +37,7 @@ CASES = {
 @pytest.mark.parametrize("case", list(CASES))
 def test_example_gives_its_stated_numbers(case):
     files, deflection, frequency, wheel_loads = CASES[case]
-    config = load_config(ROOT / "config.yaml", *files)
+    config = load_config(ROOT / "config.yaml", ROOT / "planar.yaml", *files)
     ds = stages.deterministic(config)
     assert float(ds["static_deflection"].max()) == pytest.approx(deflection, rel=0.01)
     assert float(ds["frequency"][0]) == pytest.approx(frequency, rel=0.01)

@@ -20,6 +20,8 @@ import pytest
 from ttbpdem.config import load_config
 from ttbpdem.models import planar, rest_behind, spatial
 
+from configs import planar_config
+
 #: Relative tolerances of a response class (of the exact series' peak).
 TOLERANCE = {"acceleration": 1e-2, "other": 3e-3}
 #: Of the samples' mean and standard deviation (of their peaks).
@@ -30,7 +32,7 @@ def case(model: str, cars: int, spans: int, solver: str, **simulation) -> dict:
     """``cars`` vehicles (tractors, trailers between) on ``spans`` spans, 80 m of
     approach and 20 m of track beyond the bridge."""
     composition = ["tractor"] + ["trailer"] * (cars - 2) + ["tractor"] * (cars > 1)
-    return load_config(overrides={
+    return planar_config(overrides={
         "train": {"composition": composition}, "bridge": {"n_spans": spans},
         "track": {"margin": 20.0},
         "simulation": {"model": model, "start_before_bridge": 80.0, "solver": solver,

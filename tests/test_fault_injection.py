@@ -41,7 +41,7 @@ def _command(tmp: Path, name: str) -> list[str]:
     study = tmp / f"{name}.yaml"
     study.write_text(yaml.safe_dump({"study": {"results": str(tmp / name)}}))
     return [*SNAKEMAKE, *TARGETS, "--configfile", str(ROOT / "config/config.yaml"),
-            str(ROOT / "config/ci.yaml"), str(study)]
+            str(ROOT / "config/planar.yaml"), str(ROOT / "config/ci.yaml"), str(study)]
 
 
 def _run(command: list[str]) -> subprocess.CompletedProcess[str]:

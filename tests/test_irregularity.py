@@ -6,8 +6,9 @@ from scipy.integrate import quad
 from scipy.signal import welch
 
 from ttbpdem import irregularity, points
-from ttbpdem.config import load_config
 from ttbpdem.spectra import get_spectrum
+
+from configs import planar_config
 
 SPEC = get_spectrum("german_low_interference")
 
@@ -51,7 +52,7 @@ def test_modulation_reduces_std_on_bridge_by_rate():
     env = irregularity.envelope(x, rate=0.7, start=0.0, end=96.0, transition=10.0)
     assert env[x < -5].min() == 1.0 and env[(x > 5) & (x < 91)].max() == pytest.approx(0.7)
     assert np.all(np.abs(np.diff(env)) < 0.3 * (x[1] - x[0]) / 10 * np.pi / 2 + 1e-12)
-    cfg = load_config()
+    cfg = planar_config()
     sec = cfg["irregularity"]
     theta = np.random.default_rng(5).random((4000, irregularity.dimension(sec)))
     h = irregularity.harmonics_dataset(theta, sec)
@@ -80,7 +81,7 @@ def test_bad_inputs_name_the_argument():
         irregularity.band_edges((0.1, 1.0), 4, "random")
     with pytest.raises(ValueError, match="rate"):
         irregularity.envelope(np.zeros(3), 1.5, 0, 1, 0.1)
-    sec = dict(load_config()["irregularity"], spectrum="fra_class_5",
+    sec = dict(planar_config()["irregularity"], spectrum="fra_class_5",
                components=["vertical_profile", "gauge"])
     with pytest.raises(ValueError, match="gauge"):
         irregularity.harmonics_dataset(np.zeros((2, irregularity.dimension(sec))), sec)
@@ -113,7 +114,7 @@ def test_quadrature_error_finds_what_the_discrepancy_misses():
     # adapted lattice, scored on the profile, its 20 m average and its curvature, 0.16.
     from ttbpdem.stages import _lattice_score
 
-    cfg = load_config(overrides={"points": {"n_points": 199}})
+    cfg = planar_config(overrides={"points": {"n_points": 199}})
     n, s = cfg["points"]["n_points"], irregularity.dimension(cfg["irregularity"])
     score = _lattice_score(cfg, n)
     h, _ = points.select_generator(n, s)
@@ -133,7 +134,7 @@ def test_half_gauge_scales_the_rails_only_where_the_spectrum_gives_an_angle(spec
     # Eq. (33): r_ZL - r_ZR = 2 c_h b0. The German spectra give the cross-level angle c_h,
     # so the rails' height difference scales with b0; the Chinese one gives the height
     # difference dh, stored as the angle dh / (2 b0), so the rails do not depend on b0.
-    section = {**load_config()["irregularity"], "spectrum": spectrum, "n_harmonics": 2,
+    section = {**planar_config()["irregularity"], "spectrum": spectrum, "n_harmonics": 2,
                "components": ["vertical_profile", "cross_level"]}
     theta = np.random.default_rng(3).uniform(size=(31, irregularity.dimension(section)))
     x = np.linspace(-50.0, 150.0, 401)

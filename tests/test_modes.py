@@ -12,13 +12,14 @@ import scipy.sparse as sp
 import xarray as xr
 
 from ttbpdem import stages
-from ttbpdem.config import load_config
 from ttbpdem.models import build
 from ttbpdem.modes import model_modes
 from ttbpdem.totals import deck_masses
 
+from configs import planar_config
+
 ROOT = Path(__file__).resolve().parents[1]
-CI = load_config(ROOT / "config/config.yaml", ROOT / "config/ci.yaml")  # one 32 m span
+CI = planar_config("config/ci.yaml")  # one 32 m span
 
 
 @pytest.fixture(scope="module")
@@ -60,8 +61,8 @@ def test_shift_invert_resolves_the_track_cluster_as_a_dense_solve_does(model):
 
 
 def test_modes_command_runs_on_the_ci_config(tmp_path):
-    res = subprocess.run([sys.executable, "-m", "ttbpdem.cli", "modes", "config/ci.yaml",
-                          "-n", "8", "-o", str(tmp_path / "modes.nc")], cwd=ROOT,
+    res = subprocess.run([sys.executable, "-m", "ttbpdem.cli", "modes", "config/planar.yaml",
+                          "config/ci.yaml", "-n", "8", "-o", str(tmp_path / "modes.nc")], cwd=ROOT,
                          capture_output=True, text=True)
     assert res.returncode == 0, res.stderr
     lines = res.stdout.splitlines()
@@ -109,7 +110,7 @@ def test_vehicle_bounce_modes_are_the_two_mass_closed_form():
     from ttbpdem.modes import vehicle_modes
     from ttbpdem.vehicle import planar_vehicle
 
-    v = load_config()["train"]["vehicle_types"]["tractor"]
+    v = planar_config()["train"]["vehicle_types"]["tractor"]
     modes = vehicle_modes(planar_vehicle(v))
     k2, k1 = 4 * v["k2z"], 8 * v["k1z"]
     a = np.array([[k2 / v["Mc"], -k2 / v["Mc"]],

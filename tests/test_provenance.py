@@ -12,15 +12,16 @@ import pytest
 import xarray as xr
 
 from ttbpdem import __version__, provenance, stages
-from ttbpdem.config import load_config
 from ttbpdem.storage import read_dataset, write_dataset
+
+from configs import planar_config
 
 FIELDS = {"ttbpdem_version", "git_commit", "code_hash", "config_hash"}
 
 
 @pytest.fixture(scope="module")
 def config():
-    return load_config()
+    return planar_config()
 
 
 def test_model_modules_loaded_by_name_are_in_the_closure():

@@ -152,7 +152,7 @@ def ci_run(tmp_path_factory):
     study.write_text(yaml.safe_dump({"study": {"results": str(tmp / "results")}}))
     subprocess.run([sys.executable, "-m", "snakemake", "reliability", "--cores", "2",
                     "--directory", str(ROOT), "--configfile", str(ROOT / "config/config.yaml"),
-                    str(ROOT / "config/ci.yaml"), str(study)],
+                    str(ROOT / "config/planar.yaml"), str(ROOT / "config/ci.yaml"), str(study)],
                    check=True, capture_output=True, text=True)
     return tmp / "results"
 

@@ -13,7 +13,6 @@ import numpy as np
 import pytest
 
 from ttbpdem import stability, stages
-from ttbpdem.config import load_config
 from ttbpdem.contact.conicity import harmonic_conicity
 from ttbpdem.contact.table import contact_table
 from ttbpdem.linalg import envelope_solve
@@ -23,6 +22,8 @@ from ttbpdem.models.spatial.rails import gather, pair_index, rail_points, spread
 from ttbpdem.models.spatial.simulation import fade_in
 from ttbpdem.models.spatial.structures import system
 from ttbpdem.models.spatial.table import N_STATE, WheelState
+
+from configs import planar_config
 
 ONE_CAR = {"train": {"composition": ["tractor"]}, "bridge": {"n_spans": 1},
            "track": {"margin": 10.0},
@@ -41,7 +42,7 @@ def config(model="spatial", **sections):
     overrides["simulation"]["model"] = model
     for key, value in sections.items():
         overrides[key] = {**overrides.get(key, {}), **value}
-    return load_config(overrides=overrides)
+    return planar_config(overrides=overrides)
 
 
 @pytest.fixture(scope="module")
@@ -61,7 +62,7 @@ def test_static_loads_and_no_lateral_force_on_a_centred_wheelset(model):
     # force tilted by the contact angle, spin creep) cancel on the wheelset, and nothing
     # moves laterally during the run
     out = spatial.simulate(model, None, None)
-    v = load_config()["train"]["vehicle_types"]["tractor"]
+    v = planar_config()["train"]["vehicle_types"]["tractor"]
     axle = (v["Mc"] / 4 + v["Mt"] / 2 + v["mw"]) * 9.81
     vertical = out["wheel_rail_normal_force"][0] * np.cos(0.0251)   # N cos(delta0)
     u, z, forces = spatial.static_equilibrium(model, np.zeros((4, 6)))
@@ -171,7 +172,7 @@ def _growth_rate(table, vtype, kmh, release=5e-4, length=200.0, window=(0.3, 1.0
 
 @pytest.fixture(scope="module")
 def s1002_table():
-    return contact_table(load_config(overrides={"contact": {
+    return contact_table(planar_config(overrides={"contact": {
         "wheel_profile": "s1002", "rail_profile": "uic60"}})["contact"])
 
 
@@ -191,7 +192,7 @@ def test_hunting_speed_agrees_with_the_linear_eigenvalues(default_contact_table,
     # on S1002/UIC60 towards 2.2 and 3.4 mm; on LMA/CHN60 it grows to flange contact
     # within 2 s, 100 m here)
     tab = default_contact_table if pair == "lma" else s1002_table
-    cfg = load_config()
+    cfg = planar_config()
     v_lin = 3.6 * stability.critical_speed(cfg["train"]["vehicle_types"][vtype], tab,
                                            cfg["contact"], bracket=(5.0, 300.0),
                                            amplitude=amplitude)

@@ -3,8 +3,6 @@ twist of the eccentric deck, and consistency with the vertical girders."""
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 import pytest
 
@@ -14,6 +12,8 @@ from ttbpdem.linalg import envelope_solve
 from ttbpdem.models import spatial
 from ttbpdem.models.spatial.rails import HEAD_HALF_WIDTH, rail_points, spread
 from ttbpdem.track import bridge_track_mass
+
+from configs import planar_config
 
 BASE = {
     "train": {"composition": ["tractor"]},
@@ -25,7 +25,7 @@ BASE = {
 
 
 def _config(**bridge_spatial):
-    return load_config(overrides={**BASE, "bridge": {
+    return planar_config(overrides={**BASE, "bridge": {
         **BASE["bridge"], "spatial": {"enabled": True, **bridge_spatial}}})
 
 
@@ -85,7 +85,7 @@ def test_centred_track_on_rigid_supports_gives_the_girders_responses(default_con
     wave = 1.5e-3 * np.sin(2 * np.pi * x / 12.0)
     rails = {"vertical_left": wave, "vertical_right": wave,
              "lateral_left": np.zeros_like(x), "lateral_right": np.zeros_like(x)}
-    girders = load_config(overrides=BASE)
+    girders = planar_config(overrides=BASE)
     plain = spatial.simulate(spatial.build_model(girders, default_contact_table), x, rails)
     cfg = _config(taper_length=0.0, track_eccentricity=0.0,
                   end_section=girders["bridge"]["spatial"]["mid_section"],
@@ -101,7 +101,7 @@ def test_centred_track_on_rigid_supports_gives_the_girders_responses(default_con
 
 
 def test_coupled_modes_are_named_as_the_bridges_own(default_contact_table):
-    # the spatial model of config/spatial.yaml (three 3D spans on piers): its 8 lowest
+    # the default spatial model (config/config.yaml: three 3D spans on piers): its 8 lowest
     # modes (the model's modes(): bridge3d.deck_named_modes on the 3D bridge) are the
     # bridge's 8 lowest, named by the bridge's own naming from the deck
     # part of their shapes (before: "track", the girders taken from the mass graph,
@@ -113,8 +113,7 @@ def test_coupled_modes_are_named_as_the_bridges_own(default_contact_table):
     # 11 % high before its mass was kept on the deck's axial DOFs), and the lateral ones
     # are up to 3 % stiffer (measured +1.7 to +2.6 %: the rails' lateral bending runs on
     # past the abutments onto the ground)
-    root = Path(__file__).resolve().parents[1]
-    config = load_config(root / "config/config.yaml", root / "config/spatial.yaml")
+    config = load_config()
     model = spatial.build_model(config, default_contact_table)
     coupled = spatial.MODEL.modes(model, 8)
     whole = bridge_modes(spatial_bridge(config["bridge"]), 8)

@@ -10,7 +10,6 @@ import pytest
 import xarray as xr
 
 import ttbpdem
-from ttbpdem.config import load_config
 from ttbpdem.stages import run_stage
 from ttbpdem.stages.runner import _input_config_hash
 from ttbpdem.storage import (
@@ -24,6 +23,8 @@ from ttbpdem.storage import (
     read_dataset,
     write_dataset,
 )
+
+from configs import planar_config
 
 
 def _e(path):
@@ -183,7 +184,7 @@ def test_a_damaged_header_named_while_hashing_the_inputs(tmp_path):
 
 
 def test_compare_names_the_damaged_one_of_its_inputs(tmp_path):
-    config = load_config()
+    config = planar_config()
     inputs = {kind: [str(write_dataset(_large(k), tmp_path / kind / f"{name}.nc"))
                      for k, name in enumerate(config["responses"])] for kind in ("pdem", "mcm")}
     damaged = _flip_data(Path(inputs["mcm"][2]))
@@ -197,7 +198,7 @@ def test_compare_names_the_damaged_one_of_its_inputs(tmp_path):
 def test_a_stage_refuses_a_batch_set_of_another_size(batches, tmp_path, stage):
     # the three files tile points 0-8, a whole set, but the configured sample set
     # (points.n_points, points.mcm.n_samples: keys the stage reads) is larger
-    config = load_config()
+    config = planar_config()
     with pytest.raises(BatchMismatchError, match="hold points 0-8, but the sample set has"):
         run_stage(stage, config, {"samples": [str(b) for b in batches], "points": str(batches[0])},
                   {"density": str(tmp_path / "d.nc"), "statistics": str(tmp_path / "s.nc")},

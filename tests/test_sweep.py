@@ -4,13 +4,14 @@ against a time integration), and the dataset follows the contract."""
 import numpy as np
 import pytest
 
-from ttbpdem.config import load_config
 from ttbpdem.sweep import resonance_speeds, speed_sweep
+
+from configs import planar_config
 
 
 @pytest.fixture(scope="module")
 def config():
-    return load_config(overrides={
+    return planar_config(overrides={
         "train": {"composition": ["tractor"]},
         "bridge": {"n_spans": 1},
         "simulation": {"start_before_bridge": 10.0},

@@ -75,7 +75,7 @@ def test_static_rail_deflection_matches_winkler_beam(extra):
     from ttbpdem.config import load_config
     from ttbpdem.models.planar import build_model, rail_operator, static_track
 
-    files = ["config/config.yaml"] + ([extra] if extra else [])
+    files = ["config/config.yaml", "config/planar.yaml"] + ([extra] if extra else [])
     cfg = load_config(*files, overrides={
         "train": {"composition": ["tractor"]}, "bridge": {"n_spans": 1},
         "simulation": {"start_before_bridge": 60.0},

@@ -10,13 +10,15 @@ import copy
 import numpy as np
 import pytest
 
-from ttbpdem.config import ConfigError, load_config
+from ttbpdem.config import ConfigError
 from ttbpdem.linalg import envelope_solve
 from ttbpdem.models import planar, spatial
 from ttbpdem.models.spatial.rails import gather, rail_points, spread
 from ttbpdem.modes import model_modes
 from ttbpdem.totals import deck_masses
 from ttbpdem.track import section_track, support_positions, support_stacks
+
+from configs import planar_config
 
 #: A ballasted stack for the bridge (Zhai, Wang & Lin 2004, as config/ballasted-track.yaml
 #: gives it): rail pad, half sleeper on the ballast spring, ballast on the deck spring.
@@ -29,7 +31,7 @@ BALLAST = {"fastener": {"stiffness": 7.8e7, "damping": 5.0e4},
 def config(model="planar", track=None, bridge=None, start=10.0):
     """One tractor on one 32 m span of the default slab track; ``track`` and ``bridge``
     merged into their sections."""
-    return load_config(overrides={
+    return planar_config(overrides={
         "train": {"composition": ["tractor"]}, "bridge": {"n_spans": 1, **(bridge or {})},
         "track": {"margin": 10.0, **(track or {})},
         "simulation": {"start_before_bridge": start, "lateral_ramp": min(start, 20.0),
@@ -44,7 +46,7 @@ def build(cfg, table):
 
 
 def test_the_bridge_override_merges_fastener_keys_and_replaces_the_layers():
-    track = load_config()["track"]
+    track = planar_config()["track"]
     bridge = section_track({**track, "bridge": {"fastener": {"stiffness": 7.0e7},
                                                 "layers": BALLAST["layers"]}}, "bridge")
     assert bridge["fastener"] == {**track["fastener"], "stiffness": 7.0e7}
@@ -60,7 +62,7 @@ def test_the_bridge_override_merges_fastener_keys_and_replaces_the_layers():
 def test_supports_on_the_spans_take_the_bridge_stack_both_ends_included():
     # 3 x 10 m spans, supports every 0.1 m: 0 <= x <= 30 (301 supports, the ends within
     # rounding of k * 0.1) have the bridge's two layers, the others the slab
-    track = {**load_config()["track"], "bridge": BALLAST}
+    track = {**planar_config()["track"], "bridge": BALLAST}
     xs = support_positions(-2.0, 32.0, 0.1)
     stacks = support_stacks(track, xs, 30.0, n_rails=2)
     bridge = np.array([s.section == "bridge" for s in stacks])
@@ -222,7 +224,7 @@ def test_the_commented_example_of_config_yaml_is_a_valid_override_shown_by_show_
                               if line.startswith("  #   ")]
     example = yaml.safe_load("\n".join(line.replace("# ", "", 1)[2:] for line in block))
     cfg = config(track=example)
-    assert cfg["track"]["bridge"] == load_config(overrides={"track": {"bridge": BALLAST}}
+    assert cfg["track"]["bridge"] == planar_config(overrides={"track": {"bridge": BALLAST}}
                                                  )["track"]["bridge"]
     totals = model_totals(cfg)["track"]
     assert list(totals["bridge"]) == [*list(totals)[:4], "layer_sleeper", "layer_ballast",

@@ -30,7 +30,8 @@ def study(tmp_path_factory):
     tmp = tmp_path_factory.mktemp("wf")
     cfg = tmp / "study.yaml"
     cfg.write_text(yaml.safe_dump({"study": {"results": str(tmp / "results")}}))
-    files = ["--configfile", str(ROOT / "config/config.yaml"), str(ROOT / "config/ci.yaml"),
+    files = ["--configfile", str(ROOT / "config/config.yaml"), str(ROOT / "config/planar.yaml"),
+             str(ROOT / "config/ci.yaml"),
              str(cfg)]
     subprocess.run([*SNAKEMAKE, *TARGETS, *files], check=True, capture_output=True, text=True)
     return tmp, files
@@ -113,7 +114,8 @@ def recorded(tmp_path_factory):
     shutil.copytree(ROOT / "src/ttbpdem", tmp / "src/ttbpdem",
                     ignore=shutil.ignore_patterns("__pycache__"))
     (tmp / "study.yaml").write_text(yaml.safe_dump({"study": {"results": str(tmp / "out")}}))
-    files = ["--configfile", "config/config.yaml", "config/ci.yaml", "study.yaml"]
+    files = ["--configfile", "config/config.yaml", "config/planar.yaml", "config/ci.yaml",
+             "study.yaml"]
     env = {**os.environ, "PYTHONPATH": str(tmp / "src")}
     run = functools.partial(subprocess.run, cwd=tmp, env=env, check=True, capture_output=True,
                             text=True)

@@ -3,9 +3,9 @@
 # case of TTB-2D (Cantero D. (2022), TTB-2D: Train-Track-Bridge interaction simulation tool
 # for Matlab, SoftwareX 20, 101253; its repository DanielCanteroNTNU/TTB-2D holds the data
 # files this example takes its numbers from).
-# Use on top of the default:
-#   ttbpdem validate config/config.yaml config/examples/ave-s103-50m-girder.yaml
-#   snakemake --cores 2 --configfile config/config.yaml config/examples/ave-s103-50m-girder.yaml --until deterministic
+# Use on top of the planar default:
+#   ttbpdem validate config/planar.yaml config/examples/ave-s103-50m-girder.yaml
+#   snakemake --cores 2 --configfile config/planar.yaml config/examples/ave-s103-50m-girder.yaml --until deterministic
 #
 # What it should give (tests/test_examples.py checks both within 1 %):
 #   * largest static mid-span deflection under the train 1.198 mm (hand calculation with

@@ -3,8 +3,8 @@
 # alone at 120 km/h over the 50.1 m girder and ballasted track of
 # config/examples/ave-s103-50m-girder.yaml, as TTB-2D runs it by default (its
 # TrainProp_Manchester_BenchMark file).
-# Use on top of the default and the AVE case (for its track and bridge):
-#   ttbpdem validate config/config.yaml config/examples/ave-s103-50m-girder.yaml config/examples/manchester-benchmark.yaml
+# Use on top of the planar default and the AVE case (for its track and bridge):
+#   ttbpdem validate config/planar.yaml config/examples/ave-s103-50m-girder.yaml config/examples/manchester-benchmark.yaml
 #
 # What it should give (tests/test_examples.py checks both within 1 %):
 #   * static axle load (32000 + 2 x 2615 + 4 x 1813) kg / 4 x g = 109.09 kN;

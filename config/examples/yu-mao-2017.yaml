@@ -1,10 +1,11 @@
 # The paper's case (Yu Z., Mao J. (2017), Probability analysis of train-track-bridge
 # interactions using a random wheel/rail contact model, Eng. Struct. 144, 120-138,
 # section 4): 8 cars (2 tractors, 6 trailers) at 250 km/h over three 32 m simply supported
-# box girders on the slab track of config/config.yaml. The default config is this case
-# shortened to 4 cars; config/paper-planar.yaml adds the paper's sample counts.
-# Use on top of the default:
-#   snakemake --cores 2 --configfile config/config.yaml config/examples/yu-mao-2017.yaml --until deterministic
+# box girders on the slab track of config/config.yaml, on the planar model. The planar default
+# (config/planar.yaml) is this case shortened to 4 cars; config/paper-planar.yaml adds the
+# paper's sample counts; config/paper.yaml is the spatial model's case.
+# Use on top of the planar default:
+#   snakemake --cores 2 --configfile config/planar.yaml config/examples/yu-mao-2017.yaml --until deterministic
 #
 # What it should give (tests/test_examples.py checks them within 1 %):
 #   * static wheel loads 78.48 kN (tractor: (48000 + 2 x 3200 + 4 x 2400) kg / 8 x g) and

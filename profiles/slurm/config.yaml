@@ -51,7 +51,7 @@ set-resources:
     runtime: 30 * attempt
   response_figures:         # not measured: reads the MCM batches as mcm does
     mem_mb: (600 + 3.5 * input.size_mb) * attempt
-  reliability:              # 654 MB for config/spatial.yaml (101 + 400 samples); reads both sets
+  reliability:              # 654 MB for the spatial default at 101 + 400 samples; reads both sets
     mem_mb: (700 + 3.5 * input.size_mb) * attempt
-  contact_position_figure:  # 497 MB for config/spatial.yaml; reads the MCM batches
+  contact_position_figure:  # 497 MB for the spatial default at 400 samples; reads the MCM batches
     mem_mb: (600 + 3.5 * input.size_mb) * attempt
