@@ -49,7 +49,11 @@ def envelope_cholesky(ptr: np.ndarray, first: np.ndarray, values: np.ndarray) ->
     return True
 
 
-# The kernels below run in the time loop (:data:`ttbpdem.jit.kernel`).
+# The kernels below run in the time loop (:data:`ttbpdem.jit.kernel`). Their inner loops
+# run over slices of a row with the index of a ``range``, which numba knows to be
+# non-negative: an index computed from pointers gets a negative-index check per access,
+# which halves the substitutions' speed (same operations in the same order, so the same
+# bits).
 
 
 @kernel
@@ -63,10 +67,10 @@ def forward_solve(first: np.ndarray, lo_ptr: np.ndarray, lo_val: np.ndarray,
     ``end`` on held at zero.
     """
     for i in range(start, end):
+        row, known = lo_val[lo_ptr[i]:lo_ptr[i + 1]], b[first[i]:i]
         s = b[i]
-        p0 = lo_ptr[i] - first[i]
-        for k in range(first[i], i):
-            s -= lo_val[p0 + k] * b[k]
+        for k in range(row.size):
+            s -= row[k] * known[k]
         b[i] = s * inv_diag[i]
 
 
@@ -82,10 +86,11 @@ def backward_solve(up_ptr: np.ndarray, up_val: np.ndarray, inv_diag: np.ndarray,
     unknown ``x[i + 1]`` enters last, off the critical path of the earlier terms.
     """
     for i in range(end - 1, stop - 1, -1):
+        row = up_val[up_ptr[i]:up_ptr[i + 1]]
+        known = b[i + 1:i + 1 + row.size]
         s = b[i]
-        p0 = up_ptr[i] - i - 1
-        for k in range(i + up_ptr[i + 1] - up_ptr[i], i, -1):
-            s -= up_val[p0 + k] * b[k]
+        for k in range(row.size - 1, -1, -1):
+            s -= row[k] * known[k]
         b[i] = s * inv_diag[i]
 
 
@@ -148,12 +153,13 @@ def newmark_rhs(indptr: np.ndarray, indices: np.ndarray, m_val: np.ndarray,
     sums are kept apart, so the result is bitwise that of two separate products.
     """
     for i in range(start, end):
+        lo, hi = indptr[i], indptr[i + 1]
+        cols, m_row, c_row = indices[lo:hi], m_val[lo:hi], c_val[lo:hi]
         sm = 0.0
         sc = 0.0
-        for p in range(indptr[i], indptr[i + 1]):
-            j = indices[p]
-            sm += m_val[p] * vm[j]
-            sc += c_val[p] * vc[j]
+        for p in range(cols.size):
+            sm += m_row[p] * vm[cols[p]]
+            sc += c_row[p] * vc[cols[p]]
         out[i] = sm + sc
 
 
