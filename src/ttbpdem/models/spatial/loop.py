@@ -88,7 +88,8 @@ from .table import WheelState
 __all__ = ["advance", "aitken", "contact_iteration", "contact_loads", "contact_states",
            "exact_rail_update", "hold_behind", "local_rail_update", "locate_train",
            "point_compliance", "point_compliance_factored", "predict_track",
-           "predict_vehicles", "rail_load_increments", "relax", "time_loop", "vehicle_update"]
+           "predict_vehicles", "rail_load_increments", "relax", "SETTLED", "time_loop",
+           "vehicle_update"]
 
 
 @kernel
@@ -178,7 +179,7 @@ def contact_states(system: System, state: State, step: int) -> tuple[bool, float
 
     Returns whether a wheel left the contact table, the largest change of a contact
     force against the applied one (N) and the wheel (``2 k + side``) it has, or the
-    wheel that left.
+    wheel that left; each wheelset's largest change into ``work.change``.
     """
     run, rails, vehicles, contact = system.run, system.rails, system.vehicles, system.contact
     motion, wheels, points, work = state
@@ -194,6 +195,7 @@ def contact_states(system: System, state: State, step: int) -> tuple[bool, float
     worst_wheel = -1
     for k in range(element.size):
         iv, w = k // 4, k % 4
+        work.change[k] = 0.0
         for c in range(5):
             d = ws[iv, w, c]
             q[c] = z_new[iv, d]
@@ -211,8 +213,10 @@ def contact_states(system: System, state: State, step: int) -> tuple[bool, float
                     return True, worst, k * 2 + side
                 state_forces(st, contact, f_state)
                 for c in range(4):
-                    if abs(f_state[c] - forces[k, p, c]) > worst:
-                        worst = abs(f_state[c] - forces[k, p, c])
+                    change = abs(f_state[c] - forces[k, p, c])
+                    work.change[k] = max(work.change[k], change)
+                    if change > worst:
+                        worst = change
                         worst_wheel = k * 2 + side
                     if step == 0:
                         forces[k, p, c] = f_state[c]
@@ -443,6 +447,13 @@ def vehicle_update(vehicles: Vehicles, points: Points, motion: Motion) -> None:
                 pr[k, p, c] = pr_new[k, p, c]
 
 
+#: With ``simulation.solver: fast``, a wheelset whose contact forces at the trial
+#: solution differ from the applied ones by at most this fraction of the contact
+#: tolerance keeps them from its second iteration on: its Newton is skipped (its
+#: update would be about as small; the forces are checked at the true motion either way).
+SETTLED = 0.1
+
+
 @kernel
 def contact_iteration(system: System, state: State, step: int,
                       diagnostics: Diagnostics) -> tuple[int, int]:
@@ -455,7 +466,8 @@ def contact_iteration(system: System, state: State, step: int,
     geometry changes steeply with the shift, which the wheelset Newton does not see, and
     plain updates alternate slowly. The track moves by local updates; converged on them,
     the rows from the train's lowest on are solved exactly for the increments of the
-    rail loads in their place, and the forces checked again.
+    rail loads in their place, and the forces checked again. With the fast solver the
+    wheelsets settled to :data:`SETTLED` of the tolerance skip their Newton.
     """
     run, track, rails, vehicles, contact = system
     motion, wheels, points, work = state
@@ -482,6 +494,9 @@ def contact_iteration(system: System, state: State, step: int,
             return 1, wheel
         it += 1
         for k in range(states.shape[0]):
+            if contact.fast and it > 1 and work.change[k] <= SETTLED * contact.tolerance:
+                points.newton[k] = points.force[k]
+                continue
             for p in range(states.shape[1]):
                 directions(states[k, p], p % 2, contact.head_height, dw[p], dr[p])
             if it == 1 and contact.fast:   # kept through the step's iterations

@@ -186,6 +186,8 @@ class Work(NamedTuple):
     through_rail: np.ndarray        # (n_points, 3, 10) spreads through the rail's block
     jacobian: np.ndarray            # (m, m)
     newton: np.ndarray              # (4, m)
+    change: np.ndarray              # (n_wheelsets,) N, each one's largest contact force
+                                    # change in the last contact states
 
 
 class State(NamedTuple):
@@ -250,5 +252,5 @@ def state(u: np.ndarray, z: np.ndarray, forces: np.ndarray) -> State:
                 np.zeros(4), np.zeros((n_p, 4)), np.zeros(10), np.zeros((n_p, 3, 10)),
                 np.zeros((n_p, 3, 5)), np.zeros((n_p, 3, 3)), np.zeros((n_p, 3, 5)),
                 np.zeros((n_p, 3, 10)), np.zeros((m, m)),
-                np.zeros((4, m)))
+                np.zeros((4, m)), np.zeros(n_ws))
     return State(motion, wheels(n_ws), points, work)
