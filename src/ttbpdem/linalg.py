@@ -23,9 +23,10 @@ import scipy.sparse as sp
 
 from .jit import kernel
 
-__all__ = ["Assembler", "backward_solve", "csr", "element_compliance", "envelope_factor",
-           "envelope_solve", "forward_solve", "hold_at_rest", "kernel", "newmark_advance",
-           "newmark_operands", "newmark_rhs", "union_csr"]
+__all__ = ["Assembler", "backward_solve", "backward_solve_reassociated", "csr",
+           "element_compliance", "envelope_factor", "envelope_solve", "forward_solve",
+           "hold_at_rest", "kernel", "newmark_advance", "newmark_operands", "newmark_rhs",
+           "union_csr"]
 
 
 @numba.njit(cache=True)
@@ -92,6 +93,15 @@ def backward_solve(up_ptr: np.ndarray, up_val: np.ndarray, inv_diag: np.ndarray,
         for k in range(row.size - 1, -1, -1):
             s -= row[k] * known[k]
         b[i] = s * inv_diag[i]
+
+
+#: :func:`backward_solve` with its dot products reassociated (``fastmath``'s ``reassoc``:
+#: vectorised), about a fifth faster on the spatial paper case; the rounding differs, so
+#: only ``simulation.solver: fast`` uses it. Not cached itself: the cache key is the
+#: function's source, the same as ``backward_solve``'s, and its cached callers keep its
+#: code.
+backward_solve_reassociated = numba.njit(error_model="numpy", fastmath={"reassoc"})(
+    backward_solve.py_func)
 
 
 @kernel

@@ -49,6 +49,7 @@ from ttbpdem.contact.kernels import (
 from ttbpdem.jit import kernel
 from ttbpdem.linalg import (
     backward_solve,
+    backward_solve_reassociated,
     forward_solve,
     hold_at_rest,
     newmark_advance,
@@ -85,9 +86,9 @@ from .structures import (
 )
 from .table import WheelState
 
-__all__ = ["advance", "aitken", "contact_iteration", "contact_loads", "contact_states",
-           "exact_rail_update", "hold_behind", "local_rail_update", "locate_train",
-           "point_compliance", "point_compliance_factored", "predict_track",
+__all__ = ["advance", "aitken", "back_substitute", "contact_iteration", "contact_loads",
+           "contact_states", "exact_rail_update", "hold_behind", "local_rail_update",
+           "locate_train", "point_compliance", "point_compliance_factored", "predict_track",
            "predict_vehicles", "rail_load_increments", "relax", "SETTLED", "time_loop",
            "vehicle_update"]
 
@@ -131,13 +132,27 @@ def hold_behind(motion: Motion, work: Work, start: int, stop: int) -> None:
                   work.rhs), start, stop)
 
 
+@inlined
+def back_substitute(track: Track, fast: bool, b: np.ndarray, stop: int, end: int) -> None:
+    """The track's back substitution of ``b``'s rows ``end - 1`` down to ``stop``
+    (:func:`ttbpdem.linalg.backward_solve`; reassociated with ``fast``, the fast solver's:
+    :func:`~ttbpdem.linalg.backward_solve_reassociated`)."""
+    factor = track.effective
+    if fast:
+        backward_solve_reassociated(factor.up_ptr, factor.up_val, factor.inv_diag, b, stop,
+                                    end)
+    else:
+        backward_solve(factor.up_ptr, factor.up_val, factor.inv_diag, b, stop, end)
+
+
 @kernel
 def predict_track(track: Track, rails: Rails, wheels: Wheels, points: Points, motion: Motion,
-                  work: Work) -> None:
+                  work: Work, fast: bool) -> None:
     """The track's trial solution ``motion.u_new`` under the previous step's contact
     loads: the forward substitution of every active row; the back substitution of the
     rows under and ahead of the train (from ``wheels.rows[0]``) now, of those behind it
-    once the contact forces have converged (the forward result stays there till then)."""
+    once the contact forces have converged (the forward result stays there till then;
+    ``fast``: :func:`back_substitute`'s)."""
     lo, end, start, factor = wheels.rows[0], wheels.rows[1], wheels.rows[2], track.effective
     rhs, load, on_rail, dofs = work.rhs, work.spread, points.on_rail, rails.dofs
     element, shape, xi = wheels.element, wheels.shape, wheels.xi
@@ -151,7 +166,7 @@ def predict_track(track: Track, rails: Rails, wheels: Wheels, points: Points, mo
     forward_solve(factor.first, factor.lo_ptr, factor.lo_val, factor.inv_diag, work.rhs, start,
                   end)
     motion.u_new[:] = work.rhs
-    backward_solve(factor.up_ptr, factor.up_val, factor.inv_diag, motion.u_new, lo, end)
+    back_substitute(track, fast, motion.u_new, lo, end)
 
 
 @kernel
@@ -407,9 +422,10 @@ def local_rail_update(rails: Rails, wheels: Wheels, motion: Motion, work: Work) 
 
 @inlined
 def exact_rail_update(track: Track, rails: Rails, wheels: Wheels, motion: Motion,
-                      work: Work) -> None:
+                      work: Work, fast: bool) -> None:
     """The local updates replaced by the exact solve of the rows under and ahead of the
-    train for the accumulated rail load increments ``work.corr`` (then zeroed)."""
+    train for the accumulated rail load increments ``work.corr`` (then zeroed; ``fast``:
+    :func:`back_substitute`'s)."""
     lo, end, factor = wheels.rows[0], wheels.rows[1], track.effective
     u_new, local, corr, dofs, element = (motion.u_new, work.local, work.corr, rails.dofs,
                                          wheels.element)
@@ -419,7 +435,7 @@ def exact_rail_update(track: Track, rails: Rails, wheels: Wheels, motion: Motion
                 u_new[dofs[side, element[k], a]] -= local[k, side, a]
                 local[k, side, a] = 0.0
     forward_solve(factor.first, factor.lo_ptr, factor.lo_val, factor.inv_diag, corr, lo, end)
-    backward_solve(factor.up_ptr, factor.up_val, factor.inv_diag, corr, lo, end)
+    back_substitute(track, fast, corr, lo, end)
     for i in range(lo, end):
         u_new[i] += corr[i]
         corr[i] = 0.0
@@ -483,7 +499,7 @@ def contact_iteration(system: System, state: State, step: int,
         if step == 0 or (worst <= contact.tolerance and not pending):
             break
         if worst <= contact.tolerance:
-            exact_rail_update(track, rails, wheels, motion, work)
+            exact_rail_update(track, rails, wheels, motion, work, contact.fast)
             pending = False
             continue
         if it == contact.max_iterations:
@@ -555,7 +571,7 @@ def time_loop(system: System, excitation: Excitation, state: State, out: Respons
             hold_behind(motion, work, run.active_start[step - 1], run.active_start[step])
         if step > 0:
             # structure and vehicles with the previous step's contact forces
-            predict_track(track, rails, wheels, points, motion, work)
+            predict_track(track, rails, wheels, points, motion, work, contact.fast)
             predict_vehicles(vehicles, points, motion, work, run.dt)
         else:
             motion.u_new[:] = motion.u
@@ -564,9 +580,7 @@ def time_loop(system: System, excitation: Excitation, state: State, out: Respons
         if status != 0:
             return status, step, wheel
         if step > 0:
-            factor = track.effective
-            backward_solve(factor.up_ptr, factor.up_val, factor.inv_diag, motion.u_new,
-                           wheels.rows[2], wheels.rows[0])
+            back_substitute(track, contact.fast, motion.u_new, wheels.rows[2], wheels.rows[0])
         # the forces the next step starts from
         contact_loads(points, points.force, contact.head_height, points.on_wheelset,
                       points.on_rail, work)
