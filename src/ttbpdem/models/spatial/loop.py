@@ -404,16 +404,14 @@ def local_rail_update(rails: Rails, wheels: Wheels, motion: Motion, work: Work) 
                 d = elem[j] - elem[k]
                 if d > reach or d < -reach:
                     continue
+                block = comp[elem[k], d] if d >= 0 else comp[elem[j], -d].T
+                load = loads[j]
                 for a in range(10):
                     ia = pair_index(side, a)
                     s = 0.0
                     for other in range(2):
                         for b in range(10):
-                            ib = pair_index(other, b)
-                            if d >= 0:
-                                s += comp[elem[k], d, ia, ib] * loads[j, other, b]
-                            else:
-                                s += comp[elem[j], -d, ib, ia] * loads[j, other, b]
+                            s += block[ia, pair_index(other, b)] * load[other, b]
                     acc[a] += s
             for a in range(10):
                 u_new[dofs[side, elem[k], a]] += acc[a]
