@@ -49,6 +49,7 @@ from ttbpdem.contact.kernels import (
 from ttbpdem.jit import kernel
 from ttbpdem.linalg import (
     backward_solve,
+    backward_solve_reassociated,
     forward_solve,
     hold_at_rest,
     newmark_advance,
@@ -85,10 +86,11 @@ from .structures import (
 )
 from .table import WheelState
 
-__all__ = ["advance", "aitken", "contact_iteration", "contact_loads", "contact_states",
-           "exact_rail_update", "hold_behind", "local_rail_update", "locate_train",
-           "point_compliance", "point_compliance_factored", "predict_track",
-           "predict_vehicles", "rail_load_increments", "relax", "time_loop", "vehicle_update"]
+__all__ = ["advance", "aitken", "back_substitute", "contact_iteration", "contact_loads",
+           "contact_states", "exact_rail_update", "hold_behind", "local_rail_update",
+           "locate_train", "point_compliance", "point_compliance_factored", "predict_track",
+           "predict_vehicles", "rail_load_increments", "relax", "SETTLED", "time_loop",
+           "vehicle_update"]
 
 
 @kernel
@@ -130,13 +132,27 @@ def hold_behind(motion: Motion, work: Work, start: int, stop: int) -> None:
                   work.rhs), start, stop)
 
 
+@inlined
+def back_substitute(track: Track, fast: bool, b: np.ndarray, stop: int, end: int) -> None:
+    """The track's back substitution of ``b``'s rows ``end - 1`` down to ``stop``
+    (:func:`ttbpdem.linalg.backward_solve`; reassociated with ``fast``, the fast solver's:
+    :func:`~ttbpdem.linalg.backward_solve_reassociated`)."""
+    factor = track.effective
+    if fast:
+        backward_solve_reassociated(factor.up_ptr, factor.up_val, factor.inv_diag, b, stop,
+                                    end)
+    else:
+        backward_solve(factor.up_ptr, factor.up_val, factor.inv_diag, b, stop, end)
+
+
 @kernel
 def predict_track(track: Track, rails: Rails, wheels: Wheels, points: Points, motion: Motion,
-                  work: Work) -> None:
+                  work: Work, fast: bool) -> None:
     """The track's trial solution ``motion.u_new`` under the previous step's contact
     loads: the forward substitution of every active row; the back substitution of the
     rows under and ahead of the train (from ``wheels.rows[0]``) now, of those behind it
-    once the contact forces have converged (the forward result stays there till then)."""
+    once the contact forces have converged (the forward result stays there till then;
+    ``fast``: :func:`back_substitute`'s)."""
     lo, end, start, factor = wheels.rows[0], wheels.rows[1], wheels.rows[2], track.effective
     rhs, load, on_rail, dofs = work.rhs, work.spread, points.on_rail, rails.dofs
     element, shape, xi = wheels.element, wheels.shape, wheels.xi
@@ -150,7 +166,7 @@ def predict_track(track: Track, rails: Rails, wheels: Wheels, points: Points, mo
     forward_solve(factor.first, factor.lo_ptr, factor.lo_val, factor.inv_diag, work.rhs, start,
                   end)
     motion.u_new[:] = work.rhs
-    backward_solve(factor.up_ptr, factor.up_val, factor.inv_diag, motion.u_new, lo, end)
+    back_substitute(track, fast, motion.u_new, lo, end)
 
 
 @kernel
@@ -178,7 +194,7 @@ def contact_states(system: System, state: State, step: int) -> tuple[bool, float
 
     Returns whether a wheel left the contact table, the largest change of a contact
     force against the applied one (N) and the wheel (``2 k + side``) it has, or the
-    wheel that left.
+    wheel that left; each wheelset's largest change into ``work.change``.
     """
     run, rails, vehicles, contact = system.run, system.rails, system.vehicles, system.contact
     motion, wheels, points, work = state
@@ -194,6 +210,7 @@ def contact_states(system: System, state: State, step: int) -> tuple[bool, float
     worst_wheel = -1
     for k in range(element.size):
         iv, w = k // 4, k % 4
+        work.change[k] = 0.0
         for c in range(5):
             d = ws[iv, w, c]
             q[c] = z_new[iv, d]
@@ -211,8 +228,10 @@ def contact_states(system: System, state: State, step: int) -> tuple[bool, float
                     return True, worst, k * 2 + side
                 state_forces(st, contact, f_state)
                 for c in range(4):
-                    if abs(f_state[c] - forces[k, p, c]) > worst:
-                        worst = abs(f_state[c] - forces[k, p, c])
+                    change = abs(f_state[c] - forces[k, p, c])
+                    work.change[k] = max(work.change[k], change)
+                    if change > worst:
+                        worst = change
                         worst_wheel = k * 2 + side
                     if step == 0:
                         forces[k, p, c] = f_state[c]
@@ -385,16 +404,14 @@ def local_rail_update(rails: Rails, wheels: Wheels, motion: Motion, work: Work) 
                 d = elem[j] - elem[k]
                 if d > reach or d < -reach:
                     continue
+                block = comp[elem[k], d] if d >= 0 else comp[elem[j], -d].T
+                load = loads[j]
                 for a in range(10):
                     ia = pair_index(side, a)
                     s = 0.0
                     for other in range(2):
                         for b in range(10):
-                            ib = pair_index(other, b)
-                            if d >= 0:
-                                s += comp[elem[k], d, ia, ib] * loads[j, other, b]
-                            else:
-                                s += comp[elem[j], -d, ib, ia] * loads[j, other, b]
+                            s += block[ia, pair_index(other, b)] * load[other, b]
                     acc[a] += s
             for a in range(10):
                 u_new[dofs[side, elem[k], a]] += acc[a]
@@ -403,9 +420,10 @@ def local_rail_update(rails: Rails, wheels: Wheels, motion: Motion, work: Work) 
 
 @inlined
 def exact_rail_update(track: Track, rails: Rails, wheels: Wheels, motion: Motion,
-                      work: Work) -> None:
+                      work: Work, fast: bool) -> None:
     """The local updates replaced by the exact solve of the rows under and ahead of the
-    train for the accumulated rail load increments ``work.corr`` (then zeroed)."""
+    train for the accumulated rail load increments ``work.corr`` (then zeroed; ``fast``:
+    :func:`back_substitute`'s)."""
     lo, end, factor = wheels.rows[0], wheels.rows[1], track.effective
     u_new, local, corr, dofs, element = (motion.u_new, work.local, work.corr, rails.dofs,
                                          wheels.element)
@@ -415,7 +433,7 @@ def exact_rail_update(track: Track, rails: Rails, wheels: Wheels, motion: Motion
                 u_new[dofs[side, element[k], a]] -= local[k, side, a]
                 local[k, side, a] = 0.0
     forward_solve(factor.first, factor.lo_ptr, factor.lo_val, factor.inv_diag, corr, lo, end)
-    backward_solve(factor.up_ptr, factor.up_val, factor.inv_diag, corr, lo, end)
+    back_substitute(track, fast, corr, lo, end)
     for i in range(lo, end):
         u_new[i] += corr[i]
         corr[i] = 0.0
@@ -443,6 +461,13 @@ def vehicle_update(vehicles: Vehicles, points: Points, motion: Motion) -> None:
                 pr[k, p, c] = pr_new[k, p, c]
 
 
+#: With ``simulation.solver: fast``, a wheelset whose contact forces at the trial
+#: solution differ from the applied ones by at most this fraction of the contact
+#: tolerance keeps them from its second iteration on: its Newton is skipped (its
+#: update would be about as small; the forces are checked at the true motion either way).
+SETTLED = 0.1
+
+
 @kernel
 def contact_iteration(system: System, state: State, step: int,
                       diagnostics: Diagnostics) -> tuple[int, int]:
@@ -455,7 +480,8 @@ def contact_iteration(system: System, state: State, step: int,
     geometry changes steeply with the shift, which the wheelset Newton does not see, and
     plain updates alternate slowly. The track moves by local updates; converged on them,
     the rows from the train's lowest on are solved exactly for the increments of the
-    rail loads in their place, and the forces checked again.
+    rail loads in their place, and the forces checked again. With the fast solver the
+    wheelsets settled to :data:`SETTLED` of the tolerance skip their Newton.
     """
     run, track, rails, vehicles, contact = system
     motion, wheels, points, work = state
@@ -471,7 +497,7 @@ def contact_iteration(system: System, state: State, step: int,
         if step == 0 or (worst <= contact.tolerance and not pending):
             break
         if worst <= contact.tolerance:
-            exact_rail_update(track, rails, wheels, motion, work)
+            exact_rail_update(track, rails, wheels, motion, work, contact.fast)
             pending = False
             continue
         if it == contact.max_iterations:
@@ -482,6 +508,9 @@ def contact_iteration(system: System, state: State, step: int,
             return 1, wheel
         it += 1
         for k in range(states.shape[0]):
+            if contact.fast and it > 1 and work.change[k] <= SETTLED * contact.tolerance:
+                points.newton[k] = points.force[k]
+                continue
             for p in range(states.shape[1]):
                 directions(states[k, p], p % 2, contact.head_height, dw[p], dr[p])
             if it == 1 and contact.fast:   # kept through the step's iterations
@@ -540,7 +569,7 @@ def time_loop(system: System, excitation: Excitation, state: State, out: Respons
             hold_behind(motion, work, run.active_start[step - 1], run.active_start[step])
         if step > 0:
             # structure and vehicles with the previous step's contact forces
-            predict_track(track, rails, wheels, points, motion, work)
+            predict_track(track, rails, wheels, points, motion, work, contact.fast)
             predict_vehicles(vehicles, points, motion, work, run.dt)
         else:
             motion.u_new[:] = motion.u
@@ -549,9 +578,7 @@ def time_loop(system: System, excitation: Excitation, state: State, out: Respons
         if status != 0:
             return status, step, wheel
         if step > 0:
-            factor = track.effective
-            backward_solve(factor.up_ptr, factor.up_val, factor.inv_diag, motion.u_new,
-                           wheels.rows[2], wheels.rows[0])
+            back_substitute(track, contact.fast, motion.u_new, wheels.rows[2], wheels.rows[0])
         # the forces the next step starts from
         contact_loads(points, points.force, contact.head_height, points.on_wheelset,
                       points.on_rail, work)
