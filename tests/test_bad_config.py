@@ -168,14 +168,14 @@ def test_both_doors_accept_numbers_yaml_reads_as_text(tmp_path, results, capsys)
     good = tmp_path / "good.yaml"
     good.write_text("track: {fastener: {stiffness: 3.25e7}}\n"
                     "points: {n_points: 31.0, voronoi_samples: 2e4}\n"
-                    "responses: {wheel1_left_force: {limits: {low: 3.14e4}}}\n")
+                    "responses: {span1_deflection: {limits: {low: 1.5e-3}}}\n")
     code, message = _cli(capsys, results, str(good))
     assert code == 0, message
     cfg = load_config(ROOT / "config/config.yaml", good)
     assert cfg["track"]["fastener"]["stiffness"] == 3.25e7
     assert cfg["points"]["n_points"] == 31 and type(cfg["points"]["n_points"]) is int
     assert type(cfg["points"]["voronoi_samples"]) is int
-    assert cfg["responses"]["wheel1_left_force"]["limits"]["low"] == 3.14e4
+    assert cfg["responses"]["span1_deflection"]["limits"]["low"] == 1.5e-3
     code, message = _snakemake(results, str(good))
     assert code == 0, message
 
