@@ -34,7 +34,7 @@ points:
 
 irregularity:
   spectrum: chinese_high_speed  # German low interference at 250 km/h throws some samples onto the
-                                # flange, which needs a shorter dt (README, spatial)
+                                # flange, where the contact iteration fails (docs/models.md, Flange impacts)
   components: [vertical_profile, cross_level, alignment, gauge]
   n_harmonics: 2                # cosines per component: dims = 2 * n_harmonics * n_components = 16
   band: [0.04, 3.14]            # rad/m
