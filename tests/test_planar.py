@@ -13,7 +13,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-import yaml
 from scipy.integrate import solve_ivp
 
 from ttbpdem.config import ConfigError, load_config
@@ -30,7 +29,9 @@ from ttbpdem.models.planar import (
     static_response,
 )
 
-CONFIG = yaml.safe_load((Path(__file__).parents[1] / "config" / "config.yaml").read_text())
+from configs import planar_config
+
+CONFIG = planar_config()
 G = 9.81
 
 
