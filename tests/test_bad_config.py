@@ -122,30 +122,34 @@ def _snakemake(*files):
     return res.returncode, res.stdout + res.stderr
 
 
+#: each refusal through both doors; a Snakemake dry run takes seconds, so the quick loop
+#: (``-m "not slow"``) takes the CLI's door only and ``make test`` both
+DOORS = ["ttbpdem validate", pytest.param("snakemake -n", marks=pytest.mark.slow)]
+
+
+def _refused(door: str, capsys, files: tuple[str, ...], text: str, fragments) -> None:
+    code, message = _cli(capsys, *files) if door == "ttbpdem validate" else _snakemake(*files)
+    assert code != 0, f"{door} accepted {text!r}"
+    assert "invalid configuration" in message, f"{door}: {message}"
+    for fragment in fragments:
+        assert fragment in message, f"{door}: {fragment!r} not in {message}"
+
+
+@pytest.mark.parametrize("door", DOORS)
 @pytest.mark.parametrize("text, fragments", BAD.values(), ids=BAD.keys())
-def test_both_doors_refuse_naming_the_key(tmp_path, results, capsys, text, fragments):
+def test_both_doors_refuse_naming_the_key(tmp_path, results, capsys, text, fragments, door):
     bad = tmp_path / "bad.yaml"
     bad.write_text(text + "\n")
-    for door, (code, message) in (("ttbpdem validate", _cli(capsys, results, str(bad))),
-                                  ("snakemake -n", _snakemake(results, str(bad)))):
-        assert code != 0, f"{door} accepted {text!r}"
-        assert "invalid configuration" in message, f"{door}: {message}"
-        for fragment in fragments:
-            assert fragment in message, f"{door}: {fragment!r} not in {message}"
+    _refused(door, capsys, (results, str(bad)), text, fragments)
 
 
+@pytest.mark.parametrize("door", DOORS)
 @pytest.mark.parametrize("base, text, fragments", BAD_MODEL.values(), ids=BAD_MODEL.keys())
 def test_both_doors_refuse_each_models_constraints(tmp_path, results, capsys, base, text,
-                                                  fragments):
+                                                  fragments, door):
     bad = tmp_path / "bad.yaml"
     bad.write_text(text + "\n")
-    files = (str(base), results, str(bad))
-    for door, (code, message) in (("ttbpdem validate", _cli(capsys, *files)),
-                                  ("snakemake -n", _snakemake(*files))):
-        assert code != 0, f"{door} accepted {text!r}"
-        assert "invalid configuration" in message, f"{door}: {message}"
-        for fragment in fragments:
-            assert fragment in message, f"{door}: {fragment!r} not in {message}"
+    _refused(door, capsys, (str(base), results, str(bad)), text, fragments)
 
 
 @pytest.mark.parametrize("text, cli_says, snakemake_says", BAD_FILES.values(),
