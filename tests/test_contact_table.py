@@ -169,6 +169,7 @@ def _conicity(section: dict, shifts: np.ndarray) -> np.ndarray:
 SMOOTHED_GEOMETRY = {"lma": (1e-6, 3e-8), "s1002": (1e-6,)}
 
 
+@pytest.mark.slow  # 8 s a pair: each table built afresh
 @pytest.mark.parametrize("pair", PAIRS, ids=PAIR_IDS)
 def test_default_table_keeps_the_conicity_of_the_points(pair, table):
     """The default table's gamma_e is within 0.5 % of the interpolating profiles' one.

@@ -146,6 +146,7 @@ def test_spatial_fast_solver_matches_the_exact_one(default_contact_table):
     assert max(errors.values()) < 1e-3
 
 
+@pytest.mark.slow  # 7 s: both solvers on the 3D bridge
 def test_spatial_fast_solver_matches_the_exact_one_on_the_3d_bridge(default_contact_table):
     # two cars on three spans of the 3D bridge; measured, 3 samples: the wheel unloading
     # ratio 1.7e-4 of its peak, the wheel force 2.2e-5, the rest below 1.3e-5; the

@@ -111,6 +111,7 @@ def test_rank1_lattice_generalises_korobov_and_keeps_permutation_columns():
         points.rank1_lattice(400, [1, 5])
 
 
+@pytest.mark.slow  # 13 s: CBC and Korobov searches in 40 dimensions
 def test_cbc_beats_korobov_where_the_carmichael_limit_bites():
     # n = 400 admits Korobov sets in 20 dims only with generators of order 20; the
     # best has CD 0.160 (measured), a CBC vector 0.125, a random set about 0.19.
