@@ -41,7 +41,7 @@ test: $(VENV)/.installed  ## set up and run the test suite
 	$(BIN)/python -m pytest -q
 
 smoke: $(VENV)/.installed  ## the 2-core smoke workflows of CI, planar and spatial
-	$(BIN)/snakemake --cores 2 --configfile config/planar.yaml config/ci.yaml
+	$(BIN)/snakemake --cores 2 --configfile config/ci.yaml
 	$(BIN)/snakemake --cores 2 --configfile config/spatial-ci.yaml
 
 lint: $(VENV)/.installed

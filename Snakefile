@@ -2,7 +2,7 @@
 # Stages and data contract: see README.md; science in config/, runtime knobs in profiles/.
 from snakemake.utils import min_version, validate
 
-from ttbpdem.config import check_config_files, validate_config
+from ttbpdem.config import merge_config_files, validate_config
 
 min_version("9.0")
 
@@ -10,13 +10,21 @@ min_version("9.0")
 configfile: "config/config.yaml"
 
 
-# The package's own checks first, the ones `ttbpdem validate` runs: each config file
-# read as it reads them (a key given twice, which Snakemake would merge silently, or an
-# empty file is refused), then the merged config (messages name the key and what is
-# allowed; numbers YAML 1.1 reads as text, such as 3.25e7, and integral floats for
-# integers become numbers in place); then Snakemake's, against the same schema; both
-# fill in the schema's defaults.
-check_config_files(workflow.configfiles)
+# The package's own checks first, the ones `ttbpdem validate` runs. The config files are
+# merged as it merges them, in place of Snakemake's merge: this file, then the
+# --configfile ones, each after the files its `extends:` names, each read as the package
+# reads it (a key given twice, which Snakemake would merge silently, or an empty file is
+# refused), then --config. The merged config is checked (messages name the key and what
+# is allowed; numbers YAML 1.1 reads as text, such as 3.25e7, and integral floats for
+# integers become numbers in place); then Snakemake's check, against the same schema;
+# both fill in the schema's defaults.
+_settings = workflow.config_settings
+_merged = merge_config_files(
+    [*([] if _settings.replace_workflow_config else ["config/config.yaml"]),
+     *_settings.configfiles],
+    overrides=dict(_settings.config))
+config.clear()
+config.update(_merged)
 validate_config(config)
 validate(config, "workflow/schemas/config.schema.yaml")
 

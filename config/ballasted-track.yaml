@@ -5,6 +5,7 @@
 # masses of that model is not represented. All values per rail and support.
 # Use over either model:  snakemake --cores 2 --configfile config/ballasted-track.yaml
 #   (the spatial default), or --configfile config/planar.yaml config/ballasted-track.yaml
+extends: config.yaml    # read first (relative to this folder): the file this one goes over
 study:
   name: ballasted-track
   results: results/ballasted-track

@@ -1,6 +1,7 @@
 # 2-core smoke run for CI: every stage on a short train and a single span, in seconds.
-# The planar model: over config/planar.yaml (Snakemake merges --configfile files in order,
-# after config/config.yaml):  snakemake --cores 2 --configfile config/planar.yaml config/ci.yaml
+# The planar model: over config/planar.yaml (its extends: line; the Snakefile and ttbpdem
+# validate read it first):  snakemake --cores 2 --configfile config/ci.yaml
+extends: planar.yaml    # read first (relative to this folder): the file this one goes over
 study:
   name: ci-smoke
   results: results/ci

@@ -1,9 +1,10 @@
 # The paper's sample counts on the planar model: 400 NTM points against 9999 Monte Carlo
 # samples (Yu & Mao 2017, section 4), 8-car train starting 100 m before the bridge.
-# Use on top of the planar default:
-#   snakemake --cores 2 --configfile config/planar.yaml config/paper-planar.yaml
+# Over the planar default (its extends: line):
+#   snakemake --cores 2 --configfile config/paper-planar.yaml
 # Batches are independent Snakemake jobs: run it in parts (e.g. --until pdem, or a subset
 # of batch files as targets) or on a cluster executor.
+extends: planar.yaml    # read first (relative to this folder): the file this one goes over
 study:
   name: paper-planar
   results: results/paper-planar

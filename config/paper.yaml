@@ -4,9 +4,10 @@
 # (the paper's 400 and one: a prime, see points) and 9999 MCM samples: about 5 s a sample
 # on one core with the default's fast solver (10,400 samples: 14 h on one core), so run it
 # in parts or on a cluster (profiles/slurm).
-# Use on top of the default:
+# Over the default:
 #   snakemake --cores 2 --configfile config/paper.yaml
 # make bench times its samples.
+extends: config.yaml    # read first (relative to this folder): the file this one goes over
 study:
   name: paper
   results: results/paper

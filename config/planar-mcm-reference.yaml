@@ -1,9 +1,10 @@
 # A 10,000-sample Monte Carlo reference for the planar default (config/planar.yaml), to tell
 # PDEM's error from that MCM's own sampling error (its 2000 samples resolve std only to ~3.6 %).
 # The first 2000 samples are the planar run's (MCM points are seeded per sample).
-# Use on top of the planar default:
-#   snakemake --cores 2 --until mcm --configfile config/planar.yaml config/planar-mcm-reference.yaml
+# Over the planar default (its extends: line):
+#   snakemake --cores 2 --until mcm --configfile config/planar-mcm-reference.yaml
 # (~25 min on 2 cores).
+extends: planar.yaml    # read first (relative to this folder): the file this one goes over
 study:
   name: planar-mcm-reference
   results: results/default-ref

@@ -5,8 +5,9 @@
 # points against 2000 MCM samples. Until issue 20 this was the embedded default. Over it:
 #   snakemake --cores 2 --configfile config/planar.yaml
 # (Snakemake reads config/config.yaml first; ttbpdem validate config/planar.yaml the same.)
-# The planar studies (config/ci.yaml, paper-planar.yaml, ballasted-track.yaml,
-# default-mcm-reference.yaml, examples/) go over this file.
+# The planar studies (config/ci.yaml, paper-planar.yaml, planar-mcm-reference.yaml,
+# examples/) go over this file: their extends: lines name it, so each is given alone.
+extends: config.yaml    # read first (relative to this folder): the file this one goes over
 study:
   name: planar
   results: results/planar

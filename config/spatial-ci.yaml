@@ -2,6 +2,7 @@
 # the vertical girders, the exact solver (the reference; the default run takes the fast one
 # on the 3D bridge). Overrides config/config.yaml (Snakemake merges --configfile files in order):
 #   snakemake --cores 2 --configfile config/spatial-ci.yaml
+extends: config.yaml    # read first (relative to this folder): the file this one goes over
 study:
   name: ci-spatial
   results: results/ci-spatial

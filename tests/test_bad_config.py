@@ -10,7 +10,7 @@ import pytest
 import yaml
 
 from ttbpdem.cli import main
-from ttbpdem.config import ConfigError, check_config_files, load_config
+from ttbpdem.config import ConfigError, config_files, load_config
 from ttbpdem.models import simulation_settings
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -99,6 +99,14 @@ BAD_FILES = {
     "key_twice": ("simulation: {dt: 0.001}\npoints: {n_points: 31}\nsimulation: {model: planar}\n",
                   "key 'simulation' appears twice (lines 1 and 3)",
                   "key 'simulation' appears twice (lines 1 and 3)"),
+    "extends_no_file": ("extends: planer.yaml\nstudy: {name: x}\n",
+                        "extends: 'planer.yaml' names no file",
+                        "extends: 'planer.yaml' names no file"),
+    "extends_no_name": ("extends: {planar: true}\nstudy: {name: x}\n",
+                        "must be a file name or a list of them",
+                        "must be a file name or a list of them"),
+    "extends_itself": ("extends: [study.yaml]\nstudy: {name: x}\n", "extends makes a cycle",
+                       "extends makes a cycle"),
 }
 
 
@@ -226,9 +234,9 @@ def test_a_merge_key_and_its_overrides_are_no_key_twice(tmp_path):
     path = tmp_path / "anchors.yaml"
     path.write_text("train:\n  vehicle_types:\n    trailer: &car {Mc: 40000.0, L: 25.0}\n"
                     "    spare:\n      <<: *car\n      L: 24.0\n")
-    check_config_files([path])
+    config_files([path])
     assert yaml.safe_load(path.read_text())["train"]["vehicle_types"]["spare"] == {
         "Mc": 40000.0, "L": 24.0}
     path.write_text("train:\n  vehicle_types:\n    spare:\n      L: 25.0\n      L: 24.0\n")
     with pytest.raises(ConfigError, match="key 'L' appears twice"):
-        check_config_files([path])
+        config_files([path])

@@ -1,14 +1,18 @@
 """Configuration validation: every class of bad input fails early, naming the key."""
 
 import copy
+from pathlib import Path
 
 import pytest
 import yaml
 from snakemake.utils import validate as snakemake_validate
 
-from ttbpdem.config import ConfigError, default_config_path, load_config, validate_config
+from ttbpdem.config import (ConfigError, config_files, default_config_path, load_config,
+                            validate_config)
 
 from configs import planar_config
+
+ROOT = Path(__file__).resolve().parents[1]
 
 
 @pytest.fixture(scope="module")
@@ -197,3 +201,68 @@ def test_null_clears_inherited_keys_after_snakemakes_merge_as_after_load_config(
     assert cfg["mcm"]["kde_bandwidth"] == "scott"
     assert cfg["bridge"] == load_config(overrides={"bridge": None})["bridge"] != {}
     assert cfg["irregularity"]["modulation"]["start"] is None  # null is its value here
+
+
+SHIPPED = sorted([*(ROOT / "config").glob("*.yaml"), *(ROOT / "config/examples").glob("*.yaml")])
+#: each study file's base files, by name (config/planar.yaml and config/config.yaml)
+PLANAR_STUDIES = {"ci.yaml", "paper-planar.yaml", "planar-mcm-reference.yaml",
+                  "ave-s103-50m-girder.yaml", "manchester-benchmark.yaml", "yu-mao-2017.yaml"}
+
+
+@pytest.mark.parametrize("path", SHIPPED, ids=[p.name for p in SHIPPED])
+def test_each_shipped_file_brings_its_base(path):
+    # given alone (as a newcomer gives it to either door), a study file is its base
+    # chain, config/config.yaml first, and giving the chain as well changes nothing
+    alone = load_config(path)
+    default = ROOT / "config/config.yaml"
+    chain = [default] if path != default else []
+    chain += [ROOT / "config/planar.yaml"] if path.name in PLANAR_STUDIES else []
+    if path.name == "manchester-benchmark.yaml":
+        chain.append(ROOT / "config/examples/ave-s103-50m-girder.yaml")
+    assert [p for p, _ in config_files([path])] == [p.resolve() for p in (*chain, path)]
+    assert alone == load_config(*chain, path) == load_config(default, path)
+    planar = path.name in PLANAR_STUDIES or path.name == "planar.yaml"
+    assert alone["simulation"]["model"] == ("planar" if planar else "spatial")
+
+
+def test_a_base_is_applied_once_where_it_first_appears(tmp_path):
+    base, study = tmp_path / "base.yaml", tmp_path / "study.yaml"
+    base.write_text("points: {n_points: 31}\nstudy: {name: base}\n")
+    study.write_text("extends: base.yaml\nstudy: {name: study}\n")
+    cfg = load_config(default_config_path(), study)
+    assert (cfg["points"]["n_points"], cfg["study"]["name"]) == (31, "study")
+    # the base given again, before or after, is not applied again over the study
+    assert load_config(default_config_path(), study, base) == cfg
+    assert load_config(default_config_path(), base, study) == cfg
+    assert "extends" not in cfg
+    # a list, applied in order; a deeper chain resolved relative to each file's folder
+    (tmp_path / "sub").mkdir()
+    other = tmp_path / "sub" / "other.yaml"
+    other.write_text("extends: ../base.yaml\npoints: {n_points: 37}\n")
+    both = tmp_path / "both.yaml"
+    both.write_text("extends: [sub/other.yaml, study.yaml]\n")
+    assert [p.name for p, _ in config_files([both])] == [
+        "base.yaml", "other.yaml", "study.yaml", "both.yaml"]
+    cfg = load_config(default_config_path(), both)
+    assert (cfg["points"]["n_points"], cfg["study"]["name"]) == (37, "study")
+
+
+@pytest.mark.slow
+def test_snakemake_merges_extends_and_config_as_the_cli(tmp_path):
+    # the Snakefile's config (its merge of --configfile files and --config) is the CLI's
+    import json
+    import subprocess
+    import sys
+
+    dump = tmp_path / "dump.smk"
+    dump.write_text(f"include: {str(ROOT / 'Snakefile')!r}\n"
+                    f"import json\njson.dump(config, open({str(tmp_path / 'c.json')!r}, 'w'))\n")
+    res = subprocess.run([sys.executable, "-m", "snakemake", "-n", "--cores", "1", "-s",
+                          str(dump), "--directory", str(ROOT), "--configfile",
+                          str(ROOT / "config/ci.yaml"), "--config", "points={n_points: 37}"],
+                         cwd=ROOT, capture_output=True, text=True)
+    assert res.returncode == 0, res.stderr
+    got = json.loads((tmp_path / "c.json").read_text())
+    want = load_config(ROOT / "config/ci.yaml", overrides={"points": {"n_points": 37}})
+    assert got == json.loads(json.dumps(want))
+    assert got["simulation"]["model"] == "planar" and got["points"]["n_points"] == 37

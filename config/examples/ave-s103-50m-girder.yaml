@@ -3,9 +3,9 @@
 # case of TTB-2D (Cantero D. (2022), TTB-2D: Train-Track-Bridge interaction simulation tool
 # for Matlab, SoftwareX 20, 101253; its repository DanielCanteroNTNU/TTB-2D holds the data
 # files this example takes its numbers from).
-# Use on top of the planar default:
-#   ttbpdem validate config/planar.yaml config/examples/ave-s103-50m-girder.yaml
-#   snakemake --cores 2 --configfile config/planar.yaml config/examples/ave-s103-50m-girder.yaml --until deterministic
+# Over the planar default (its extends: line):
+#   ttbpdem validate config/examples/ave-s103-50m-girder.yaml
+#   snakemake --cores 2 --configfile config/examples/ave-s103-50m-girder.yaml --until deterministic
 #
 # What it should give (tests/test_examples.py checks both within 1 %):
 #   * largest static mid-span deflection under the train 1.198 mm (hand calculation with
@@ -14,6 +14,7 @@
 #   * first frequency of the track and girder 3.16 Hz (closed form with the modelled
 #     track's 1425 kg/m on the girder's 69 t/m: 3.160 Hz; the girder alone 3.192 Hz).
 # Static axle loads 152.1 kN (end and coaches 2, 3, 6, 7), 135.9 kN (coaches 4, 5).
+extends: ../planar.yaml    # read first (relative to this folder): the file this one goes over
 study:
   name: ave-s103-50m-girder
   results: results/ave-s103-50m-girder

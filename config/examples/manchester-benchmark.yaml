@@ -3,14 +3,15 @@
 # alone at 120 km/h over the 50.1 m girder and ballasted track of
 # config/examples/ave-s103-50m-girder.yaml, as TTB-2D runs it by default (its
 # TrainProp_Manchester_BenchMark file).
-# Use on top of the planar default and the AVE case (for its track and bridge):
-#   ttbpdem validate config/planar.yaml config/examples/ave-s103-50m-girder.yaml config/examples/manchester-benchmark.yaml
+# Over the AVE case (for its track and bridge) and the planar default (its extends:):
+#   ttbpdem validate config/examples/manchester-benchmark.yaml
 #
 # What it should give (tests/test_examples.py checks both within 1 %):
 #   * static axle load (32000 + 2 x 2615 + 4 x 1813) kg / 4 x g = 109.09 kN;
 #   * largest static mid-span deflection 0.5152 mm (hand calculation: the girder's
 #     influence line under the four axles, 2.56 m wheelbases 19 m apart);
 #   * first frequency of the track and girder 3.16 Hz, as the AVE case.
+extends: ave-s103-50m-girder.yaml    # read first (relative to this folder): the file this one goes over
 study:
   name: manchester-benchmark
   results: results/manchester-benchmark

@@ -23,8 +23,8 @@ from typing import Any
 import jsonschema
 import yaml
 
-__all__ = ["ConfigError", "check_config_files", "load_config", "validate_config", "schema",
-           "default_config_path"]
+__all__ = ["ConfigError", "config_files", "load_config", "merge_config_files",
+           "validate_config", "schema", "default_config_path"]
 
 
 class ConfigError(ValueError):
@@ -384,30 +384,86 @@ def _read_config_file(path: str | Path) -> dict[str, Any]:
     return data
 
 
-def check_config_files(paths: Iterable[str | Path]) -> None:
-    """Read each config file as :func:`load_config` does, for the Snakefile: Snakemake
-    reads its ``--configfile`` files itself, keeping the last of a key given twice.
+#: the file-level key naming the files a config file goes over (not a config section)
+EXTENDS = "extends"
+
+
+def _extended(path: Path, data: dict[str, Any]) -> list[Path]:
+    """The files ``path``'s ``extends:`` names, relative to its folder, in order."""
+    bases = data.pop(EXTENDS, [])
+    if isinstance(bases, str):
+        bases = [bases]
+    if not isinstance(bases, list) or not all(isinstance(b, str) and b for b in bases):
+        raise ConfigError(f"config file {str(path)!r}: {EXTENDS} = {bases!r} must be a file "
+                          f"name or a list of them, relative to the file's folder "
+                          f"(e.g. '{EXTENDS}: planar.yaml')")
+    out = [(path.parent / base) for base in bases]
+    for base, name in zip(out, bases):
+        if not base.is_file():
+            raise ConfigError(f"config file {str(path)!r}: {EXTENDS}: {name!r} names no file "
+                              f"({str(base)!r}); names are relative to the file's folder")
+    return out
+
+
+def config_files(paths: Iterable[str | Path]) -> list[tuple[Path, dict[str, Any]]]:
+    """Each config file of ``paths`` with the files it ``extends:`` before it, read.
+
+    A file may name, at its top level, ``extends: base.yaml`` (or a list): the files it
+    goes over, relative to its own folder, resolved recursively, so a study file brings
+    its base with it (``config/ci.yaml`` extends ``planar.yaml``, which extends
+    ``config.yaml``). A file is applied once, where it first appears: giving a base
+    before its study as well (``config/planar.yaml config/ci.yaml``) changes nothing.
+
+    Returns
+    -------
+    list of (path, mapping)
+        The files in the order they are merged (later ones override), each with its
+        sections, ``extends`` removed.
 
     Raises
     ------
     ConfigError
-        The first file that cannot be read, is not YAML, has a key twice, is empty or is
-        not a mapping, naming it.
+        The first file that cannot be read, is not YAML, has a key twice, is empty, is
+        not a mapping, names a base that is no file, or extends itself (a cycle),
+        naming it.
     """
+    out: dict[Path, dict[str, Any]] = {}
+
+    def visit(path: Path, chain: tuple[Path, ...]) -> None:
+        key = path.resolve()
+        if key in chain:
+            names = " -> ".join(str(p) for p in (*chain, key))
+            raise ConfigError(f"config file {str(path)!r}: {EXTENDS} makes a cycle ({names})")
+        if key in out:
+            return
+        data = _read_config_file(path)
+        for base in _extended(path, data):
+            visit(base, (*chain, key))
+        out[key] = data
+
     for path in paths:
-        _read_config_file(path)
+        visit(Path(path), ())
+    return list(out.items())
+
+
+def merge_config_files(paths: Iterable[str | Path],
+                       overrides: Mapping[str, Any] | None = None) -> dict[str, Any]:
+    """The sections of ``paths`` and the files they extend (:func:`config_files`),
+    merged in order, then ``overrides``, not yet validated: what :func:`load_config`
+    validates, and what the Snakefile puts in place of Snakemake's own merge of its
+    config files (which knows no ``extends:``), with ``--config`` as ``overrides``."""
+    config: dict[str, Any] = {}
+    for _, data in config_files(paths):
+        config = _merge(config, data)
+    return _merge(config, overrides or {})
 
 
 def load_config(*paths: str | Path, overrides: Mapping[str, Any] | None = None
                 ) -> dict[str, Any]:
     """Read YAML config files (later ones override earlier ones, as Snakemake's
-    ``--configfile`` does), apply ``overrides``, fill defaults and validate.
+    ``--configfile`` does) with the files they ``extends:`` (:func:`config_files`), apply
+    ``overrides``, fill defaults and validate.
 
     With no path, the embedded default ``config/config.yaml`` is read.
     """
-    config: dict[str, Any] = {}
-    for path in paths or (default_config_path(),):
-        config = _merge(config, _read_config_file(path))
-    if overrides:
-        config = _merge(config, overrides)
-    return validate_config(config)
+    return validate_config(merge_config_files(paths or (default_config_path(),), overrides))
