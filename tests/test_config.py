@@ -7,8 +7,13 @@ import pytest
 import yaml
 from snakemake.utils import validate as snakemake_validate
 
-from ttbpdem.config import (ConfigError, config_files, default_config_path, load_config,
-                            validate_config)
+from ttbpdem.config import (
+    ConfigError,
+    config_files,
+    default_config_path,
+    load_config,
+    validate_config,
+)
 
 from configs import planar_config
 

@@ -398,7 +398,7 @@ def _extended(path: Path, data: dict[str, Any]) -> list[Path]:
                           f"name or a list of them, relative to the file's folder "
                           f"(e.g. '{EXTENDS}: planar.yaml')")
     out = [(path.parent / base) for base in bases]
-    for base, name in zip(out, bases):
+    for base, name in zip(out, bases, strict=True):
         if not base.is_file():
             raise ConfigError(f"config file {str(path)!r}: {EXTENDS}: {name!r} names no file "
                               f"({str(base)!r}); names are relative to the file's folder")
