@@ -36,6 +36,7 @@ include: "workflow/rules/simulate.smk"
 include: "workflow/rules/density.smk"
 include: "workflow/rules/contact.smk"
 include: "workflow/rules/figures.smk"
+include: "workflow/rules/summary.smk"
 
 
 rule all:
@@ -48,4 +49,5 @@ rule all:
         rules.deterministic.output,
         rules.speed_sweep.output,
         rules.contact_figures.output,
+        rules.summary.output if SUMMARY["enabled"] else [],
     default_target: True

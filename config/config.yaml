@@ -160,7 +160,11 @@ contact:
   conicity_amplitudes: [0.001, 0.002, 0.003, 0.004, 0.005, 0.006, 0.007, 0.008, 0.009, 0.010]
 
 deterministic:
-  n_modes: 6                    # lowest track-bridge frequencies in deterministic.nc (ttbpdem modes)
+  n_modes: 16                   # lowest track-bridge frequencies in deterministic.nc (ttbpdem modes;
+                                # 16 reach the deck's first longitudinal mode, Table 1's fifth)
+
+summary:                        # results/summary.csv: the paper's Section 4 numbers beside ours
+  enabled: true                 # (ttbpdem.summary; config/paper.yaml adds the German spectrum's run)
 
 speed_sweep:                    # smooth track, dynamic coefficient against speed (Fig. 19)
   speeds_kmh: [150, 200, 250, 300]

@@ -5,7 +5,9 @@
 # on one core with the default's fast solver (10,400 samples: 14 h on one core), so run it
 # in parts or on a cluster (profiles/slurm).
 # Over the default:
+#   snakemake --cores 2 --configfile config/paper-german.yaml --until pdem
 #   snakemake --cores 2 --configfile config/paper.yaml
+# (make paper: both; the summary's German rows read the first run's densities).
 # make bench times its samples.
 extends: config.yaml    # read first (relative to this folder): the file this one goes over
 study:
@@ -30,6 +32,14 @@ dask:
 speed_sweep:                    # smooth track, dynamic coefficient against speed (Fig. 19)
   speeds_kmh: [100, 125, 150, 175, 200, 225, 250, 275, 300, 325, 350, 375, 400,
                425, 450, 475, 500, 525, 550, 575, 600]
+summary:                        # results/paper/summary.csv: the paper's numbers beside ours
+  enabled: true
+  vehicle_displacement: carbody3_displacement     # the paper's Fig. 12: car body 3
+  vertical_acceleration: carbody4_acceleration    # Figs. 17-18: car body 4
+  lateral_acceleration: carbody4_lateral_acceleration
+  against:                      # Figs. 16-18's other spectrum: config/paper-german.yaml, run first
+    spectrum: german_low_interference
+    results: results/paper-german
 responses:                      # the default's, and the middle cars'
   carbody3_displacement: {variable: carbody_vertical_displacement, vehicle: 3}
   carbody4_acceleration: {variable: carbody_vertical_acceleration, vehicle: 4}

@@ -39,6 +39,13 @@ BAD = {
                               ["track.fastener.stiffness", "-32500000.0", "> 0"]),
     "modulation_reversed": ("irregularity: {modulation: {start: 50.0, end: 10.0}}",
                             ["irregularity.modulation", "50.0", "10.0"]),
+    "summary_response_of_another_variable": (
+        "summary: {enabled: true, vehicle_displacement: span1_deflection}",
+        ["summary.vehicle_displacement", "'span1_deflection'", "carbody_vertical_displacement",
+         "['carbody2_displacement']"]),
+    "summary_against_its_own_spectrum": (
+        "summary: {against: {spectrum: chinese_high_speed, results: results/x}}",
+        ["summary.against.spectrum", "chinese_high_speed", "other spectrum"]),
     "overhangs_inconsistent": ("train: {vehicle_types: {trailer: {front_overhang: 1.0, "
                                "rear_overhang: 1.0}}}",
                                ["train.vehicle_types.trailer", "front_overhang", "must equal L"]),

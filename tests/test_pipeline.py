@@ -73,6 +73,37 @@ def test_default_run_makes_every_stage(default_run, png_pixels):
     png_pixels(default_run / "figures" / "wheel1_left_contact_position_rail_head_pdf.png")
 
 
+def test_default_summary_sets_the_papers_numbers_beside_the_runs(default_run):
+    # issue 21: every row with units, made from the run's own files (summary.against is
+    # not set in the default: the German spectrum's rows say so)
+    import numpy as np
+    import pandas as pd
+
+    table = pd.read_csv(default_run / "summary.csv", comment="#").set_index("quantity")
+    assert len(table) == 22 and table["units"].notna().all()
+    comparison = _comparison(default_run).sel(response="carbody2_displacement")
+    deviation = 100 * max(float(comparison["mean_max_rel_deviation"]),
+                          float(comparison["std_max_rel_deviation"]))
+    assert table.loc["PDEM-MCM max deviation, carbody2_displacement", "ours"] == \
+        pytest.approx(deviation, rel=1e-9)
+    german = [q for q in table.index if q.endswith("german_low")]
+    assert len(german) == 3 and table.loc[german, "ours"].isna().all()
+    assert table.loc[german, "note"].str.startswith("not run").all()
+    chinese = [q for q in table.index if q.endswith(", chinese")]
+    assert len(chinese) == 3 and (table.loc[chinese, "ours"] > 0).all()
+    # the paper's 1.18 s is the run's 0.18 s after the leading wheelset reached the bridge
+    # (30 m at 250 km/h: 0.432 s)
+    assert "at our 0.612 s" in table.loc[
+        "span1_deflection spread at the paper's 1.18 s, chinese", "note"]
+    # the girder's closed-form frequency is the paper's Fig. 19 f0 = 4.95 Hz (its data)
+    assert table.loc["first bending frequency of a span", "ratio"] == pytest.approx(1.0, abs=1e-3)
+    # Table 1: the 3D bridge's modes of the paper's kinds, from deterministic.nc
+    with xr.open_dataset(default_run / "deterministic.nc", engine="netcdf4") as det:
+        frequencies = det["frequency"].values
+    table1 = table.loc[[q for q in table.index if q.startswith("Table 1")], "ours"].values
+    assert np.isfinite(table1).all() and np.isin(table1, frequencies).all()
+
+
 def test_planar_carbody_displacement_pdem_agrees_with_mcm(planar_run):
     row = _comparison(planar_run).sel(response="carbody3_displacement")
     # Largest deviation over the run, relative to the peak mean / peak std of MCM.

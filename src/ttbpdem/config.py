@@ -184,6 +184,7 @@ def _semantic_checks(config: Mapping[str, Any]) -> list[str]:
         return problems
     problems += _point_checks(config)
     problems += _response_checks(config)
+    problems += _summary_checks(config)
     problems += _irregularity_checks(config)
     problems += _model_checks(config)
     return problems
@@ -278,6 +279,37 @@ def _response_checks(config: Mapping[str, Any]) -> list[str]:
             if key in spec and spec[key] > size:
                 problems.append(f"config key 'responses.{name}.{key}': {spec[key]} exceeds the "
                                 f"{size} {key}(s) of the configuration")
+    return problems
+
+
+#: The variable of each response the ``summary`` section names.
+SUMMARY_VARIABLES = {"vehicle_displacement": "carbody_vertical_displacement",
+                     "bridge_deflection": "bridge_midspan_deflection",
+                     "vertical_acceleration": "carbody_vertical_acceleration",
+                     "lateral_acceleration": "carbody_lateral_acceleration"}
+
+
+def _summary_checks(config: Mapping[str, Any]) -> list[str]:
+    section = config["summary"]
+    if not section["enabled"]:
+        return []
+    problems = []
+    for key, variable in SUMMARY_VARIABLES.items():
+        name = section[key]
+        if name is None and key == "lateral_acceleration":
+            continue
+        spec = config["responses"].get(name)
+        if spec is None or spec["variable"] != variable:
+            have = sorted(n for n, r in config["responses"].items() if r["variable"] == variable)
+            problems.append(f"config key 'summary.{key}': {name!r} must name a response of "
+                            f"variable {variable}; the config's: {have}")
+    against = section["against"]
+    if against and against["spectrum"] == config["irregularity"]["spectrum"]:
+        problems.append(f"config key 'summary.against.spectrum': {against['spectrum']!r} must "
+                        f"be the other spectrum than irregularity.spectrum")
+    if against and Path(against["results"]) == Path(config["study"]["results"]):
+        problems.append(f"config key 'summary.against.results': {against['results']!r} must "
+                        f"be another study's folder than study.results")
     return problems
 
 

@@ -450,6 +450,31 @@ properties:
         default: [100, 125, 150, 175, 200, 225, 250, 275, 300, 325, 350, 375, 400, 425, 450, 475, 500, 525, 550, 575, 600]
         description: "speeds of the smooth-track sweep, km/h"
 
+  summary:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: "the paper's Section 4 numbers beside the run's (results/<study>/summary.csv, ttbpdem.summary); made only where enabled"
+    properties:
+      enabled: {type: boolean, default: false, description: "make summary.csv (rule summary) in the default target"}
+      vehicle_displacement: {type: string, default: carbody2_displacement, description: "response of the PDEM-MCM deviation, the wall times and the std ratio (the paper's car body 3, Fig. 12); its variable carbody_vertical_displacement"}
+      bridge_deflection: {type: string, default: span1_deflection, description: "response of the deflection spread (Fig. 16); its variable bridge_midspan_deflection"}
+      vertical_acceleration: {type: string, default: carbody2_acceleration, description: "response of the car body's vertical acceleration range (the paper's car body 4, Fig. 17)"}
+      lateral_acceleration: {type: [string, "null"], default: carbody2_lateral_acceleration, description: "response of the car body's lateral acceleration range (Fig. 18); null where the model has none (planar)"}
+      probability: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.9973, description: "central probability of a spread (the paper's mean +- 3 std)"}
+      paper_bridge_entry: {$ref: "#/definitions/nonnegative", default: 1.0, description: "s, the paper's figure time of the train's arrival on the bridge (its Fig. 12: on the bridge from 1.0 s to 2.0 s): its times are ours shifted by start_before_bridge / v less this"}
+      against:
+        description: "the same study run on the other spectrum of the paper's Sec. 4.4 (Figs. 16-18): its irregularity.spectrum and results folder; null: that spectrum's rows say not run"
+        default: null
+        oneOf:
+          - type: "null"
+          - type: object
+            additionalProperties: false
+            required: [spectrum, results]
+            properties:
+              spectrum: {enum: [german_low_interference, chinese_high_speed]}
+              results: {type: string, minLength: 1, description: "its study.results folder"}
+
   responses:
     type: object
     minProperties: 1

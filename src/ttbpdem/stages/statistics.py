@@ -10,6 +10,7 @@ import time
 from collections.abc import Callable, Mapping
 from typing import Any
 
+import numpy as np
 import xarray as xr
 
 from ..storage import annotate, read_dataset
@@ -158,10 +159,55 @@ def _run_reliability(job: Job) -> None:
     job.write_table(to_frame(details), "csv")
 
 
+def summary_stage(config: Mapping[str, Any], comparison: xr.Dataset,
+                  densities: Mapping[str, Mapping[str, xr.Dataset]], sweep: xr.Dataset,
+                  modes: xr.Dataset) -> Any:
+    """Stage ``summary``: the paper's Section 4 numbers beside the run's
+    (:func:`ttbpdem.summary.summary_table`, a DataFrame)."""
+    from ..bridge import simply_supported_frequency
+    from ..layout import wheelset_time
+    from ..summary import summary_table
+
+    b = config["bridge"]
+    return summary_table(
+        config["summary"], spectrum=config["irregularity"]["spectrum"],
+        bridge_entry=wheelset_time(config, 1, 1, 0.0), comparison=comparison,
+        densities=densities, sweep=sweep, modes=modes,
+        resonance_speeds=list(np.atleast_1d(sweep.attrs["resonance_speeds_kmh"])),
+        girder_frequency=float(simply_supported_frequency(
+            b["E"] * b["I"], b["mass_per_length"], b["span_length"], 1)))
+
+
+def summary_responses(section: Mapping[str, Any]) -> list[str]:
+    """The responses the summary reads (``summary`` section), each once, in order."""
+    keys = ("vehicle_displacement", "bridge_deflection", "vertical_acceleration",
+            "lateral_acceleration")
+    return list(dict.fromkeys(section[key] for key in keys if section[key] is not None))
+
+
+def _run_summary(job: Job) -> None:
+    from ..summary import SPECTRA
+
+    section = job.config["summary"]
+    names = summary_responses(section)
+    own = SPECTRA.get(job.config["irregularity"]["spectrum"],
+                      job.config["irregularity"]["spectrum"])
+    densities = {own: dict(zip(names, map(read_dataset, job.paths("pdem")), strict=True))}
+    if section["against"]:
+        spectrum = section["against"]["spectrum"]
+        densities[SPECTRA.get(spectrum, spectrum)] = dict(
+            zip(names, map(read_dataset, job.paths("against")), strict=True))
+    table = summary_stage(job.config, read_dataset(job.inputs["comparison"]), densities,
+                          read_dataset(job.inputs["sweep"]),
+                          read_dataset(job.inputs["deterministic"]))
+    job.write_table(table, "csv")
+
+
 #: The adapters of this family's stages, by stage name.
 STAGES: dict[str, Callable[[Job], None]] = {
     "pdem": _run_pdem,
     "mcm": _run_mcm,
     "compare": _run_compare,
     "reliability": _run_reliability,
+    "summary": _run_summary,
 }

@@ -1,0 +1,39 @@
+# The paper's Section 4 numbers beside the run's (config summary: section; ttbpdem.summary).
+SUMMARY = config["summary"]
+SUMMARY_RESPONSES = [SUMMARY[key] for key in ("vehicle_displacement", "bridge_deflection",
+                                              "vertical_acceleration", "lateral_acceleration")
+                     if SUMMARY[key] is not None]
+SUMMARY_RESPONSES = list(dict.fromkeys(SUMMARY_RESPONSES))
+
+
+def against_densities(wildcards):
+    """The PDEM files of the same study on the other spectrum (summary.against), made by
+    its own run (e.g. make paper runs it first)."""
+    against = SUMMARY["against"]
+    return [f"{against['results']}/pdem/{name}.nc" for name in SUMMARY_RESPONSES] if against else []
+
+
+rule summary:
+    input:
+        comparison=rules.compare.output.netcdf,
+        pdem=expand(results("pdem/{response}.nc"), response=SUMMARY_RESPONSES),
+        against=against_densities,
+        sweep=rules.speed_sweep.output.sweep,
+        deterministic=rules.deterministic.output.response,
+    output:
+        csv=report(results("summary.csv"), caption="../report/summary.rst", category="Paper"),
+    params:
+        config=reads("summary"),
+        code=stage_code("summary"),
+    log:
+        results("logs/summary.log"),
+    benchmark:
+        results("benchmarks/summary.tsv")
+    threads: 1
+    resources:
+        mem_mb=2000,
+        runtime=10,
+    conda:
+        "../envs/ttbpdem.yaml"
+    script:
+        "../scripts/stage.py"
