@@ -13,7 +13,7 @@ export OPENBLAS_NUM_THREADS = 1
 export MKL_NUM_THREADS = 1
 export NUMBA_NUM_THREADS = 1
 
-.PHONY: run test smoke lint report bench lock clean
+.PHONY: run test smoke lint report bench paper lock clean
 
 # The exact versions of requirements.lock, then the package itself without resolving again.
 $(VENV)/.installed: pyproject.toml $(LOCK)
@@ -39,6 +39,11 @@ run: $(VENV)/.installed  ## set up, run the default workflow on $(CORES) cores, 
 
 test: $(VENV)/.installed  ## set up and run the test suite
 	$(BIN)/python -m pytest -q
+
+paper: $(VENV)/.installed  ## the paper's study: the German spectrum's densities, then config/paper.yaml with its summary and report (hours: in parts)
+	$(BIN)/snakemake --cores $(CORES) --configfile config/paper-german.yaml --until pdem
+	$(BIN)/snakemake --cores $(CORES) --configfile config/paper.yaml
+	$(BIN)/snakemake --cores 1 --configfile config/paper.yaml --report results/paper/report.html
 
 smoke: $(VENV)/.installed  ## the 2-core smoke workflows of CI, planar and spatial
 	$(BIN)/snakemake --cores 2 --configfile config/ci.yaml

@@ -37,6 +37,7 @@ include: "workflow/rules/density.smk"
 include: "workflow/rules/contact.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/summary.smk"
+include: "workflow/rules/efficiency.smk"
 
 
 rule all:
@@ -50,4 +51,5 @@ rule all:
         rules.speed_sweep.output,
         rules.contact_figures.output,
         rules.summary.output if SUMMARY["enabled"] else [],
+        rules.efficiency.output if EFFICIENCY["enabled"] else [],
     default_target: True

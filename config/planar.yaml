@@ -39,6 +39,9 @@ speed_sweep:
   speeds_kmh: [100, 125, 150, 175, 200, 225, 250, 275, 300, 325, 350, 375, 400,
                425, 450, 475, 500, 525, 550, 575, 600]
 
+summary:
+  enabled: false                # the paper's numbers are the spatial model's (config/config.yaml)
+
 responses:                      # the default's lateral and contact responses removed (null)
   carbody2_displacement: null
   carbody2_acceleration: null

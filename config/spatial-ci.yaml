@@ -22,6 +22,9 @@ dask:
   batch_size: 20
 speed_sweep:
   speeds_kmh: [200, 300]
+summary:
+  enabled: false                # its responses are the contact's; the default run makes the summary
+
 responses:
   carbody2_displacement: null
   carbody2_acceleration: null

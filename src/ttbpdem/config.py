@@ -185,6 +185,7 @@ def _semantic_checks(config: Mapping[str, Any]) -> list[str]:
     problems += _point_checks(config)
     problems += _response_checks(config)
     problems += _summary_checks(config)
+    problems += _efficiency_checks(config)
     problems += _irregularity_checks(config)
     problems += _model_checks(config)
     return problems
@@ -287,6 +288,16 @@ SUMMARY_VARIABLES = {"vehicle_displacement": "carbody_vertical_displacement",
                      "bridge_deflection": "bridge_midspan_deflection",
                      "vertical_acceleration": "carbody_vertical_acceleration",
                      "lateral_acceleration": "carbody_lateral_acceleration"}
+
+
+def _efficiency_checks(config: Mapping[str, Any]) -> list[str]:
+    section, n = config["efficiency"], config["points"]["mcm"]["n_samples"]
+    if not section["enabled"]:
+        return []
+    beyond = [m for m in section["mcm_counts"] if m >= n]
+    return ([f"config key 'efficiency.mcm_counts': {beyond} must be below "
+             f"points.mcm.n_samples = {n} (the reference the subsets are drawn from)"]
+            if beyond else [])
 
 
 def _summary_checks(config: Mapping[str, Any]) -> list[str]:

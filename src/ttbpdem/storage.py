@@ -245,15 +245,15 @@ def read_attributes(path: str | os.PathLike[str]) -> dict[str, Any]:
         return dict(ds.attrs)
 
 
-def read_dataset(path: str | os.PathLike[str]) -> xr.Dataset:
-    """Read a whole netCDF file into memory and close it.
+def read_dataset(path: str | os.PathLike[str], group: str | None = None) -> xr.Dataset:
+    """Read a whole netCDF file (or its ``group``) into memory and close it.
 
     Raises
     ------
     UnreadableFileError
         If the file is truncated or corrupt (naming it and its repair).
     """
-    with _reading(path), xr.open_dataset(path, engine=ENGINE) as ds:
+    with _reading(path), xr.open_dataset(path, engine=ENGINE, group=group) as ds:
         return ds.load()
 
 

@@ -450,6 +450,28 @@ properties:
         default: [100, 125, 150, 175, 200, 225, 250, 275, 300, 325, 350, 375, 400, 425, 450, 475, 500, 525, 550, 575, 600]
         description: "speeds of the smooth-track sweep, km/h"
 
+  efficiency:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: "how many samples PDEM and MCM need for the same accuracy (ttbpdem.efficiency): PDEM at each point count and MCM subsets, both against the run's own MCM samples (points.mcm.n_samples, the reference); made only where enabled"
+    properties:
+      enabled: {type: boolean, default: false, description: "make efficiency.nc, efficiency.csv and figures/efficiency.png in the default target"}
+      n_points:
+        type: array
+        minItems: 1
+        items: {type: integer, minimum: 2}
+        default: [101, 211, 401, 809]
+        description: "PDEM point counts (primes: every Korobov vector a candidate), each its own job"
+      mcm_counts:
+        type: array
+        minItems: 2
+        items: {type: integer, minimum: 2}
+        default: [50, 100, 200, 400, 800]
+        description: "MCM subset sizes, each below points.mcm.n_samples"
+      n_boot: {type: integer, minimum: 10, default: 100, description: "subsets drawn at each size"}
+      seed: {type: integer, minimum: 0, default: 0, description: "seed of the subsets"}
+
   summary:
     type: object
     additionalProperties: false

@@ -14,13 +14,14 @@ from collections.abc import Callable, Iterable, Mapping, Sequence
 from typing import Any
 
 from ..provenance import code_hash
-from . import plots, sampling, simulation, statistics
+from . import efficiency, plots, sampling, simulation, statistics
 from .jobs import Job
 
 #: The adapter of each stage (a :class:`~ttbpdem.stages.jobs.Job` in, its files
 #: written), by name, in pipeline order.
 STAGES: dict[str, Callable[[Job], None]] = {
-    **sampling.STAGES, **simulation.STAGES, **statistics.STAGES, **plots.STAGES}
+    **sampling.STAGES, **simulation.STAGES, **statistics.STAGES, **efficiency.STAGES,
+    **plots.STAGES}
 
 #: Names of the stages, in pipeline order.
 STAGE_NAMES: tuple[str, ...] = tuple(STAGES)
@@ -63,6 +64,9 @@ READS: dict[str, tuple[str, ...]] = {
     "summary": ("summary", "irregularity.spectrum", *_AXLES, "train.speed_kmh",
                 "simulation.start_before_bridge", "bridge.E", "bridge.I",
                 "bridge.mass_per_length", "bridge.span_length"),
+    "efficiency_pdem": ("points", "study.seed", "irregularity", *_LAYOUT, *_SIMULATION,
+                        "pdem", "responses"),
+    "efficiency": ("efficiency", "responses", "points.mcm.n_samples"),
     "figures": ("irregularity.band", "irregularity.half_gauge"),
     "response_figures": (*_SELECTION, "points.mcm.n_samples"),
     "contact_position_figure": (*_WHERE, "points.mcm.n_samples", *_AXLES, "train.speed_kmh",
@@ -72,7 +76,8 @@ READS: dict[str, tuple[str, ...]] = {
 
 #: Runtime settings a stage is also given: where and how it runs, never a reason to
 #: re-run it (not params).
-RUNTIME: dict[str, tuple[str, ...]] = {"simulate": ("dask",), "speed_sweep": ("dask",)}
+RUNTIME: dict[str, tuple[str, ...]] = {"simulate": ("dask",), "speed_sweep": ("dask",),
+                                       "efficiency_pdem": ("dask",)}
 
 
 _ABSENT = object()
