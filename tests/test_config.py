@@ -212,6 +212,9 @@ SHIPPED = sorted([*(ROOT / "config").glob("*.yaml"), *(ROOT / "config/examples")
 #: each study file's base files, by name (config/planar.yaml and config/config.yaml)
 PLANAR_STUDIES = {"ci.yaml", "paper-planar.yaml", "planar-mcm-reference.yaml",
                   "ave-s103-50m-girder.yaml", "manchester-benchmark.yaml", "yu-mao-2017.yaml"}
+#: the study files that go over another study, with its base (relative to config/)
+STUDY_BASES = {"manchester-benchmark.yaml": ["examples/ave-s103-50m-girder.yaml"],
+               "paper-german.yaml": ["paper.yaml"]}
 
 
 @pytest.mark.parametrize("path", SHIPPED, ids=[p.name for p in SHIPPED])
@@ -222,8 +225,7 @@ def test_each_shipped_file_brings_its_base(path):
     default = ROOT / "config/config.yaml"
     chain = [default] if path != default else []
     chain += [ROOT / "config/planar.yaml"] if path.name in PLANAR_STUDIES else []
-    if path.name == "manchester-benchmark.yaml":
-        chain.append(ROOT / "config/examples/ave-s103-50m-girder.yaml")
+    chain += [ROOT / "config" / f for f in STUDY_BASES.get(path.name, ())]
     assert [p for p, _ in config_files([path])] == [p.resolve() for p in (*chain, path)]
     assert alone == load_config(*chain, path) == load_config(default, path)
     planar = path.name in PLANAR_STUDIES or path.name == "planar.yaml"
