@@ -104,7 +104,7 @@ def hold_behind(state: State, work: Work, start: int, stop: int) -> None:
 
 @kernel
 def predict(newmark: Newmark, track: Track, vehicles: Vehicles, state: State, work: Work,
-            wheels: Wheels, start: int, end: int) -> None:
+            wheels: Wheels, start: int, end: int, fast: bool) -> None:
     """The step's solution ``work.u_new``, ``work.z_new`` under the previous step's
     contact forces.
 
@@ -113,20 +113,30 @@ def predict(newmark: Newmark, track: Track, vehicles: Vehicles, state: State, wo
     Newmark right-hand side (:func:`~ttbpdem.models.common.vehicle_rhs`) less the forces
     (the wheels push their wheelset up), times its effective inverse
     (:func:`~ttbpdem.models.common.vehicle_solve`). The structure's rows ``start`` to
-    ``end - 1``; those below are zero in ``work.rhs``, those from ``end`` on too.
+    ``end - 1``; those below are zero in ``work.rhs``, those from ``end`` on too. With
+    ``fast`` (``simulation.solver: fast``) the right-hand side's products are fused
+    into the forward substitution (:func:`~ttbpdem.linalg.newmark_forward_solve`).
     """
     e, rhs, z_new, vrhs = newmark.effective, work.rhs, work.z_new, work.vrhs
     element_dofs, elem, shape = track.element_dofs, wheels.elem, wheels.shape
     mass, damping, gravity = vehicles.mass, vehicles.damping, vehicles.gravity
     inverse, ws_dofs = vehicles.effective_inverse, vehicles.wheelset_dofs
     z, zd, za, force = state.z, state.zd, state.za, state.force
-    linalg.newmark_rhs(newmark.indptr, newmark.indices, newmark.mass, newmark.damping,
-                       work.tmp1, work.tmp2, rhs, start, end)
+    if fast:
+        rhs[start:end] = 0.0
+    else:
+        linalg.newmark_rhs(newmark.indptr, newmark.indices, newmark.mass, newmark.damping,
+                           work.tmp1, work.tmp2, rhs, start, end)
     for k in range(elem.size):
         s = force[k, 0] + force[k, 1]
         for a in range(4):
             rhs[element_dofs[elem[k], a]] += s * shape[k, a]
-    linalg.forward_solve(e.first, e.lo_ptr, e.lo_val, e.inv_diag, rhs, start, end)
+    if fast:
+        linalg.newmark_forward_solve(newmark.indptr, newmark.indices, newmark.mass,
+                                     newmark.damping, work.tmp1, work.tmp2, e.first, e.lo_ptr,
+                                     e.lo_val, e.inv_diag, rhs, start, end)
+    else:
+        linalg.forward_solve(e.first, e.lo_ptr, e.lo_val, e.inv_diag, rhs, start, end)
     linalg.backward_solve(e.up_ptr, e.up_val, e.inv_diag, rhs, start, end)
     work.u_new[:] = rhs
     for iv in range(z.shape[0]):
@@ -316,7 +326,7 @@ def time_loop(newmark: Newmark, track: Track, vehicles: Vehicles, contact: Conta
             t = step * dt
             x_front = vehicles.x_start + vehicles.speed * t
             lo = contact_geometry(x_front, track, vehicles, wheels)
-            predict(newmark, track, vehicles, state, work, wheels, start, end)
+            predict(newmark, track, vehicles, state, work, wheels, start, end, contact.local)
             it = iterate_contact(newmark, track, vehicles, contact, state, work, wheels, lo,
                                  end)
             if it < 0:
