@@ -184,9 +184,11 @@ def newmark_forward_solve(indptr: np.ndarray, indices: np.ndarray, m_val: np.nda
     ``b`` holds the loads in rows ``start`` to ``end - 1`` on entry (N) and zero below
     ``start``, as :func:`forward_solve` requires. A row's products do not depend on the
     substitution's chain of unknowns, so they run while it waits for the previous row
-    (the substitution is latency-bound): 10-15 % faster than the two kernels. The sums
-    are reassociated (``fastmath`` ``reassoc`` and ``contract``), so the rounding differs
-    from theirs: only ``simulation.solver: fast`` uses it.
+    (the substitution is latency-bound): on the planar paper case's rows 14.0-14.7 us
+    against 16.4 us for the two kernels, 4-6 % of a sample. The sums are reassociated
+    (``fastmath`` ``reassoc`` and ``contract``), so the rounding differs from theirs:
+    only the planar model's ``simulation.solver: fast`` uses it (on the spatial model's
+    wider rows the whole sample was no faster, ``docs/performance.md``).
     """
     for i in range(start, end):
         lo, hi = indptr[i], indptr[i + 1]

@@ -53,7 +53,6 @@ from ttbpdem.linalg import (
     forward_solve,
     hold_at_rest,
     newmark_advance,
-    newmark_forward_solve,
     newmark_operands,
     newmark_rhs,
 )
@@ -153,28 +152,19 @@ def predict_track(track: Track, rails: Rails, wheels: Wheels, points: Points, mo
     loads: the forward substitution of every active row; the back substitution of the
     rows under and ahead of the train (from ``wheels.rows[0]``) now, of those behind it
     once the contact forces have converged (the forward result stays there till then;
-    ``fast``: the right-hand side's products fused into the forward substitution,
-    :func:`~ttbpdem.linalg.newmark_forward_solve`, and :func:`back_substitute`'s)."""
+    ``fast``: :func:`back_substitute`'s)."""
     lo, end, start, factor = wheels.rows[0], wheels.rows[1], wheels.rows[2], track.effective
     rhs, load, on_rail, dofs = work.rhs, work.spread, points.on_rail, rails.dofs
     element, shape, xi = wheels.element, wheels.shape, wheels.xi
-    if fast:
-        rhs[start:end] = 0.0
-    else:
-        newmark_rhs(track.indptr, track.indices, track.mass, track.damping, motion.tmp1,
-                    motion.tmp2, rhs, start, end)
+    newmark_rhs(track.indptr, track.indices, track.mass, track.damping, motion.tmp1,
+                motion.tmp2, rhs, start, end)
     for k in range(element.size):
         for p in range(on_rail.shape[1]):
             spread(on_rail[k, p], shape[k], xi[k], load)
             for a in range(10):
                 rhs[dofs[p % 2, element[k], a]] += load[a]
-    if fast:
-        newmark_forward_solve(track.indptr, track.indices, track.mass, track.damping,
-                              motion.tmp1, motion.tmp2, factor.first, factor.lo_ptr,
-                              factor.lo_val, factor.inv_diag, rhs, start, end)
-    else:
-        forward_solve(factor.first, factor.lo_ptr, factor.lo_val, factor.inv_diag, rhs, start,
-                      end)
+    forward_solve(factor.first, factor.lo_ptr, factor.lo_val, factor.inv_diag, work.rhs, start,
+                  end)
     motion.u_new[:] = work.rhs
     back_substitute(track, fast, motion.u_new, lo, end)
 
