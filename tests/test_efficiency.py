@@ -53,7 +53,12 @@ def test_mcm_error_follows_one_over_sqrt_n_within_its_bootstrap_band(white):
 
 
 def test_equivalent_samples_invert_the_law():
-    np.testing.assert_allclose(efficiency.equivalent_samples([0.1, 0.01], 1.0), [100, 1e4])
+    # error^2 = c^2 (1/m + 1/N): m = 100 and 1e4 against N = 1e6; at or below the
+    # reference's own error c / sqrt(N), beyond it
+    c, n = 1.0, 10**6
+    errors = c * np.sqrt(1 / np.array([100, 1e4]) + 1 / n)
+    np.testing.assert_allclose(efficiency.equivalent_samples(errors, c, n), [100, 1e4], rtol=1e-9)
+    assert np.isinf(efficiency.equivalent_samples([1e-3, 5e-4], c, n)).all()
     with pytest.raises(ValueError, match="counts must lie in"):
         efficiency.subset_errors(np.zeros((10, 3)), [10])
 
@@ -78,7 +83,8 @@ def test_the_rules_on_a_tiny_config(tmp_path):
         ds = ds.load()
     assert len(table) == 5 * 2 and set(table["n_points"]) == {13, 31}
     assert ds.sizes == {"response": 5, "n_points": 2, "mcm_count": 3, "draw": 20, "moment": 2}
-    want = ((ds["mcm_law"] / ds["pdem_error"]) ** 2).transpose(*ds["equivalent_samples"].dims)
+    excess = (ds["pdem_error"] / ds["mcm_law"]) ** 2 - 1 / 40
+    want = xr.where(excess > 0, 1 / excess, np.inf).transpose(*ds["equivalent_samples"].dims)
     np.testing.assert_allclose(ds["equivalent_samples"], want, rtol=1e-12)
     assert ((ds["density_share"] > 0) & (ds["density_share"] < 1)).all()
     assert (results / "figures/efficiency.png").stat().st_size > 10_000

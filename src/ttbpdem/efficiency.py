@@ -8,8 +8,11 @@ relative to the reference's peak ``max_t |mean|`` (``max_t std``), as
 samples is that of random subsets of ``m`` of the reference's samples (drawn without
 replacement, so it is the error against the reference, which shares them), with its
 bootstrap band; it falls as ``c sqrt(1/m - 1/N)`` for ``N`` reference samples
-(:func:`mcm_law`). The MCM sample count with PDEM's error at ``n`` points is where that
-law meets it (:func:`equivalent_samples`).
+(:func:`mcm_law`). PDEM's points are independent of the reference, so its measured error
+holds the reference's own, about ``c / sqrt(N)``, as an independent MCM estimate of ``m``
+samples would, ``c sqrt(1/m + 1/N)``: the MCM sample count with PDEM's error is where that
+meets it (:func:`equivalent_samples`), and a PDEM error at or below ``c / sqrt(N)`` is
+beyond what the reference resolves (infinitely many samples: at least ``N``).
 """
 
 from __future__ import annotations
@@ -85,7 +88,12 @@ def mcm_law(counts: Sequence[int], errors: ArrayLike, n_reference: int) -> float
     return float(np.exp(np.mean(np.log(np.asarray(errors, dtype=float) / scale))))
 
 
-def equivalent_samples(error: float | ArrayLike, c: float) -> NDArray[np.float64]:
-    """The MCM sample count whose expected error (``c / sqrt(m)``, the law of
-    :func:`mcm_law` for an independent reference) is ``error``: ``(c / error)^2``."""
-    return (c / np.asarray(error, dtype=float)) ** 2
+def equivalent_samples(error: float | ArrayLike, c: float | ArrayLike, n_reference: int
+                       ) -> NDArray[np.float64]:
+    """The sample count ``m`` of an MCM estimate independent of the reference whose
+    expected error against it, ``c sqrt(1/m + 1/N)`` (the law of :func:`mcm_law`), is
+    ``error``: ``1 / ((error / c)^2 - 1/N)``; ``inf`` where ``error <= c / sqrt(N)``, the
+    reference's own error (PDEM better than the reference can tell)."""
+    excess = (np.asarray(error, dtype=float) / np.asarray(c, dtype=float)) ** 2 - 1.0 / n_reference
+    with np.errstate(divide="ignore"):
+        return np.where(excess > 0, 1.0 / np.where(excess > 0, excess, 1.0), np.inf)

@@ -32,6 +32,8 @@ def plot_efficiency(ds: xr.Dataset, path: str | Path) -> Path:
             c = float(ds["mcm_law"].sel(response=name, moment=moment))
             ax.plot(fine, 100 * c * np.sqrt(1 / fine - 1 / n_ref), "--", color="C0", lw=1,
                     label=r"$c\,\sqrt{1/m - 1/N}$")
+            ax.axhline(100 * c / np.sqrt(n_ref), color="0.5", ls=":", lw=1,
+                       label=r"reference's own error $c/\sqrt{N}$")
             ax.plot(ds["n_points"].values,
                     100 * ds["pdem_error"].sel(response=name, moment=moment).values, "s-",
                     color="C3", label="PDEM")

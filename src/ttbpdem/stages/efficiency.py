@@ -92,7 +92,8 @@ def efficiency_stage(config: Mapping[str, Any], runs: Mapping[int, tuple[xr.Data
         for k in range(2):
             law[i, k] = mcm_law(counts, np.median(mcm_error[i, :, :, k], axis=1),
                                 u.sizes["point"])
-    equivalent = equivalent_samples(pdem_error, law[:, None, :])
+    n_reference = int(mcm_samples.sizes["point"])
+    equivalent = equivalent_samples(pdem_error, law[:, None, :], n_reference)
     simulation = np.array([float(runs[n][0]["simulation_wall_time"]) for n in n_points])
     density = np.array([[float(runs[n][0]["density_wall_time"].sel(response=name))
                          for n in n_points] for name in names])
@@ -114,13 +115,16 @@ def efficiency_stage(config: Mapping[str, Any], runs: Mapping[int, tuple[xr.Data
                      {"units": "1", "long_name": "c of MCM's error c sqrt(1/m - 1/N)"}),
          "equivalent_samples": (("response", "n_points", "moment"), equivalent,
                                 {"units": "1", "long_name": "MCM samples with PDEM's error "
-                                 "((c / error)^2)"}),
+                                 "(1 / ((error / c)^2 - 1/N); inf: beyond the reference)"}),
+         "reference_error": (("response", "moment"), law / np.sqrt(n_reference),
+                             {"units": "1", "long_name": "the reference's own expected "
+                              "error, c / sqrt(N)"}),
          "simulation_wall_time": (("n_points",), simulation,
                                   {"units": "s", "long_name": "wall time of the simulations"}),
          "density_share": (("response", "n_points"), density / (density + simulation),
                            {"units": "1", "long_name": "share of the PDEM stage's wall time "
                             "in the density solution"})},
-        coords=coords, attrs={"n_reference": int(mcm_samples.sizes["point"])})
+        coords=coords, attrs={"n_reference": n_reference})
     return annotate(ds, title="Efficiency: PDEM and MCM against a large MCM reference")
 
 
@@ -136,6 +140,8 @@ def to_frame(ds: xr.Dataset) -> Any:
             row = {"response": name, "n_points": int(n)}
             for moment in ("mean", "std"):
                 row[f"pdem_{moment}_error_pct"] = 100 * float(at["pdem_error"].sel(moment=moment))
+                row[f"reference_{moment}_error_pct"] = 100 * float(
+                    at["reference_error"].sel(moment=moment))
                 m = float(at["equivalent_samples"].sel(moment=moment))
                 row[f"mcm_samples_same_{moment}_error"] = m
                 row[f"{moment}_ratio"] = m / int(n)
