@@ -2,6 +2,7 @@
 from ttbpdem.batch import batch_slices
 from ttbpdem.models import get as get_model
 from ttbpdem.stages import stage_code, stage_params
+from ttbpdem.stages.statistics import summary_responses
 
 RESULTS = config["study"]["results"]
 USES_CONTACT_TABLE = get_model(config["simulation"]["model"]).uses_contact_table
@@ -44,3 +45,17 @@ def reads(stage):
         return stage_params(stage, config, wildcards)
 
     return params
+
+
+# The paper's Section 4 numbers beside the run's (config summary: section; ttbpdem.summary).
+SUMMARY = config["summary"]
+SUMMARY_RESPONSES = summary_responses(SUMMARY)
+# The efficiency study (config efficiency: section; ttbpdem.efficiency).
+EFFICIENCY = config["efficiency"]
+
+
+def against_densities(wildcards):
+    """The PDEM files of the same study on the other spectrum (summary.against), made by
+    its own run (e.g. make paper runs it first)."""
+    against = SUMMARY["against"]
+    return [f"{against['results']}/pdem/{name}.nc" for name in SUMMARY_RESPONSES] if against else []

@@ -1,9 +1,6 @@
 # How many samples PDEM and MCM need for the same accuracy (config efficiency: section;
 # ttbpdem.efficiency): PDEM at each point count, one job each, then both methods' error
 # against the run's MCM samples (the reference).
-EFFICIENCY = config["efficiency"]
-
-
 rule efficiency_pdem:
     input:
         contact=contact_input,

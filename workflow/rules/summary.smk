@@ -1,18 +1,4 @@
 # The paper's Section 4 numbers beside the run's (config summary: section; ttbpdem.summary).
-SUMMARY = config["summary"]
-SUMMARY_RESPONSES = [SUMMARY[key] for key in ("vehicle_displacement", "bridge_deflection",
-                                              "vertical_acceleration", "lateral_acceleration")
-                     if SUMMARY[key] is not None]
-SUMMARY_RESPONSES = list(dict.fromkeys(SUMMARY_RESPONSES))
-
-
-def against_densities(wildcards):
-    """The PDEM files of the same study on the other spectrum (summary.against), made by
-    its own run (e.g. make paper runs it first)."""
-    against = SUMMARY["against"]
-    return [f"{against['results']}/pdem/{name}.nc" for name in SUMMARY_RESPONSES] if against else []
-
-
 rule summary:
     input:
         comparison=rules.compare.output.netcdf,
