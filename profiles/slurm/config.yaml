@@ -20,6 +20,7 @@ default-resources:
 set-threads:
   simulate: 8               # Dask workers per batch job
   speed_sweep: 8
+  efficiency_pdem: 8
 
 set-resources:
   points: {mem_mb: 500 * attempt}               # 160 MB measured
@@ -55,3 +56,11 @@ set-resources:
     mem_mb: (700 + 3.5 * input.size_mb) * attempt
   contact_position_figure:  # 497 MB for the spatial default at 400 samples; reads the MCM batches
     mem_mb: (600 + 3.5 * input.size_mb) * attempt
+  summary: {mem_mb: 500 * attempt}              # 209 MB measured (the default)
+  efficiency_pdem:
+    # 1.16-1.84 GB for 101-809 points of the spatial default on 2 workers (config/efficiency.yaml)
+    mem_mb: (1500 + 300 * threads) * attempt
+    runtime: 120 * attempt
+  efficiency:               # 3.07 GB for 991 MB of MCM batches (3200 samples)
+    mem_mb: (400 + 3.5 * input.size_mb) * attempt
+    runtime: 30 * attempt
