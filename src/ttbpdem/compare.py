@@ -16,6 +16,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 import xarray as xr
+from numpy.typing import ArrayLike
 
 from .storage import annotate
 
@@ -26,6 +27,17 @@ def _check(ds: xr.Dataset, name: str) -> None:
     missing = [v for v in _NEEDED if v not in ds]
     if missing:
         raise ValueError(f"{name} lacks the variables {missing}")
+
+
+def relative_deviation(mean: ArrayLike, std: ArrayLike, ref_mean: ArrayLike,
+                       ref_std: ArrayLike) -> tuple[float, float]:
+    """``max_t |mean - ref_mean| / max_t |ref_mean|`` and ``max_t |std - ref_std| /
+    max_t ref_std`` (dimensionless), all on one time axis: the measure of PDEM against MCM
+    (:func:`compare`) and of the efficiency study (:mod:`ttbpdem.efficiency`)."""
+    mean, std, ref_mean, ref_std = (np.asarray(a, dtype=float)
+                                    for a in (mean, std, ref_mean, ref_std))
+    return (float(np.max(np.abs(mean - ref_mean)) / np.max(np.abs(ref_mean))),
+            float(np.max(np.abs(std - ref_std)) / np.max(ref_std)))
 
 
 def compare(pdem_ds: xr.Dataset, mcm_ds: xr.Dataset, *,
@@ -79,6 +91,8 @@ def compare(pdem_ds: xr.Dataset, mcm_ds: xr.Dataset, *,
     wall_p = float(pdem_ds.attrs.get("wall_time_s", np.nan))
     wall_m = float(mcm_ds.attrs.get("wall_time_s", np.nan))
     n_mcm = mcm_ds.sizes["point"]
+    mean_dev, std_dev = relative_deviation(pdem_ds["mean"].values, pdem_ds["std"].values,
+                                           mcm_ds["mean"].values, mcm_ds["std"].values)
 
     def scalar(value: float, unit: str, long_name: str) -> tuple[tuple[()], float, dict]:
         return (), float(value), {"units": unit, "long_name": long_name}
@@ -91,11 +105,9 @@ def compare(pdem_ds: xr.Dataset, mcm_ds: xr.Dataset, *,
                                "long_name": "PDEM std minus MCM std"}),
             "pdf_l1": ("time", l1, {"units": "1", "long_name":
                        "L1 distance between the PDEM and MCM densities"}),
-            "mean_max_rel_deviation": scalar(
-                np.max(np.abs(dmean)) / np.max(np.abs(mcm_ds["mean"].values)), "1",
+            "mean_max_rel_deviation": scalar(mean_dev, "1",
                 "max over time of |PDEM - MCM| mean over max |MCM mean|"),
-            "std_max_rel_deviation": scalar(
-                np.max(np.abs(dstd)) / np.max(mcm_ds["std"].values), "1",
+            "std_max_rel_deviation": scalar(std_dev, "1",
                 "max over time of |PDEM - MCM| std over max MCM std"),
             "pdf_l1_max": scalar(l1.max(), "1", "largest L1 distance between the densities"),
             "pdf_l1_mean": scalar(l1.mean(), "1", "time-mean L1 distance between the densities"),

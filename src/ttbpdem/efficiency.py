@@ -22,17 +22,9 @@ from collections.abc import Sequence
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from .compare import relative_deviation
+
 __all__ = ["relative_deviation", "subset_errors", "mcm_law", "equivalent_samples"]
-
-
-def relative_deviation(mean: ArrayLike, std: ArrayLike, ref_mean: ArrayLike,
-                       ref_std: ArrayLike) -> tuple[float, float]:
-    """``max_t |mean - ref_mean| / max_t |ref_mean|`` and ``max_t |std - ref_std| /
-    max_t ref_std`` (dimensionless), all on one time axis."""
-    mean, std, ref_mean, ref_std = (np.asarray(a, dtype=float)
-                                    for a in (mean, std, ref_mean, ref_std))
-    return (float(np.max(np.abs(mean - ref_mean)) / np.max(np.abs(ref_mean))),
-            float(np.max(np.abs(std - ref_std)) / np.max(ref_std)))
 
 
 def subset_errors(samples: ArrayLike, counts: Sequence[int], n_boot: int = 200,
