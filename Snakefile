@@ -38,6 +38,7 @@ include: "workflow/rules/contact.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/summary.smk"
 include: "workflow/rules/efficiency.smk"
+include: "workflow/rules/random_sweep.smk"
 
 
 rule all:
@@ -52,4 +53,5 @@ rule all:
         rules.contact_figures.output,
         rules.summary.output if SUMMARY["enabled"] else [],
         rules.efficiency.output if EFFICIENCY["enabled"] else [],
+        rules.random_sweep.output if RANDOM_SWEEP["enabled"] else [],
     default_target: True

@@ -50,8 +50,8 @@ def run_sample(model: RunModel, x: np.ndarray | None,
     return get(model.model_name).simulate(model, x, rails)
 
 
-def _attempt(model: Any, x: np.ndarray, rails: Mapping[str, np.ndarray] | None
-             ) -> dict[str, np.ndarray] | str:
+def attempt_sample(model: Any, x: np.ndarray, rails: Mapping[str, np.ndarray] | None
+                   ) -> dict[str, np.ndarray] | str:
     """Run one sample; a failure comes back as its message instead of an exception."""
     try:
         return run_sample(model, x, rails)
@@ -206,6 +206,30 @@ def samples_dataset(results: Sequence[Mapping[str, np.ndarray]], point: np.ndarr
     return xr.Dataset(data, coords=coords, attrs={"model": model_name})
 
 
+def sample_args(config: Mapping[str, Any], irregularities: xr.Dataset
+                ) -> tuple[np.ndarray, list[tuple[np.ndarray, dict[str, np.ndarray]]]]:
+    """The point indices of ``irregularities`` and each sample's ``(x, rails)`` arguments of
+    :func:`run_sample`, in the rails the config's model reads; a rail the file lacks (its
+    component is not in ``irregularity.components``) is zero."""
+    names = get(config["simulation"]["model"]).irregularities
+    x = irregularities["x"].values
+    point = irregularities["point"].values
+    zero = np.zeros((point.size, x.size))
+    rails = {name: irregularities[name].values if name in irregularities else zero
+             for name in names}
+    return point, [(x, {name: values[i] for name, values in rails.items()})
+                   for i in range(point.size)]
+
+
+def check_samples(point: np.ndarray, out: Sequence[Any]) -> None:
+    """Raise :class:`SampleFailure` naming every point whose result is a failure message
+    (:func:`attempt_sample`'s string)."""
+    failed = {int(p): r for p, r in zip(point, out, strict=True) if isinstance(r, str)}
+    if failed:
+        lines = "\n".join(f"  point {p}: {msg}" for p, msg in failed.items())
+        raise SampleFailure(f"{len(failed)} of {point.size} samples failed:\n{lines}")
+
+
 def simulate_batch(config: Mapping[str, Any], irregularities: xr.Dataset, threads: int = 1,
                    contact_table: xr.Dataset | None = None) -> xr.Dataset:
     """Simulate every sample of ``irregularities`` (a batch) and stack the responses.
@@ -220,22 +244,12 @@ def simulate_batch(config: Mapping[str, Any], irregularities: xr.Dataset, thread
         If any sample diverged or failed, naming each by its point index; no partial
         result is returned, so no failed sample can turn into NaNs downstream.
     """
-    names = get(config["simulation"]["model"]).irregularities
     model = build(config, contact_table)
-    x = irregularities["x"].values
-    point = irregularities["point"].values
-    zero = np.zeros((point.size, x.size))
-    rails = {name: irregularities[name].values if name in irregularities else zero
-             for name in names}
-    args = [(x, {name: values[i] for name, values in rails.items()})
-            for i in range(point.size)]
-    out = map_samples(_attempt, model, args, threads, config["dask"]["scheduler_address"],
-                      desc=f"points {point[0]}-{point[-1]}",
+    point, args = sample_args(config, irregularities)
+    out = map_samples(attempt_sample, model, args, threads,
+                      config["dask"]["scheduler_address"], desc=f"points {point[0]}-{point[-1]}",
                       dashboard=config["dask"]["dashboard"])
-    failed = {int(p): r for p, r in zip(point, out, strict=True) if isinstance(r, str)}
-    if failed:
-        lines = "\n".join(f"  point {p}: {msg}" for p, msg in failed.items())
-        raise SampleFailure(f"{len(failed)} of {point.size} samples failed:\n{lines}")
+    check_samples(point, out)
     return samples_dataset(out, point, config["simulation"]["model"])
 
 

@@ -31,6 +31,7 @@ import xarray as xr
 import yaml
 
 from .modes import GIRDER_SHARE
+from .pdem import density_quantiles
 
 __all__ = ["COLUMNS", "paper_values", "central_interval", "window_range", "peak_speeds",
            "bridge_frequencies", "paper_time", "summary_table"]
@@ -68,12 +69,9 @@ def central_interval(density: xr.Dataset, time: float, probability: float
         In the response's units, linearly interpolated in the cumulative distribution
         (trapezoidal rule on the grid).
     """
-    pdf = density["pdf"].sel(time=time, method="nearest").values
-    u = density["u"].values
-    cdf = np.concatenate([[0.0], np.cumsum(0.5 * (pdf[1:] + pdf[:-1]) * np.diff(u))])
-    cdf /= cdf[-1]
     tail = 0.5 * (1.0 - probability)
-    lower, upper = np.interp([tail, 1.0 - tail], cdf, u)
+    lower, upper = density_quantiles(density["pdf"].sel(time=time, method="nearest").values,
+                                     density["u"].values, [tail, 1.0 - tail])
     return float(lower), float(upper)
 
 

@@ -2,10 +2,17 @@
 
 The train crosses the smooth track at each speed; the dynamic coefficient of a span is
 the maximum of its mid-span deflection during the crossing divided by the maximum of
-the static deflection under the same train (Yu & Mao 2017, Fig. 19). Resonance is
-expected where the vehicles pass at a sub-multiple of the bridge frequency,
+the static deflection under the same train (Yu & Mao 2017, Eq. 49 and Fig. 19). Resonance
+is expected where the vehicles pass at a sub-multiple of the bridge frequency,
 ``v_i = f1 d / i`` with the vehicle length ``d`` (e.g. Yang, Yau & Hsu 1997, Eng.
 Struct. 19, 936-944).
+
+On the random track (the paper's Fig. 19 curve "PDEM") the coefficient is a random
+variable at each speed: the representative points run on their irregularities
+(:func:`random_peak_deflection`), and the density of each span's coefficient follows from
+the points' extremes by the equivalent extreme-value event
+(:func:`coefficient_distribution`, Li, Chen & Fan 2007), whose mean and upper quantile
+are drawn against speed.
 """
 
 from __future__ import annotations
@@ -18,9 +25,10 @@ import numpy as np
 import xarray as xr
 
 from . import layout
-from .batch import map_samples
+from .batch import attempt_sample, check_samples, map_samples, sample_args
 from .bridge import simply_supported_frequency
 from .models import RunModel, build, get
+from .pdem import Limiter, density_moments, density_quantiles, extreme_density, extreme_grid
 
 
 def _with_speed(config: Mapping[str, Any], speed_kmh: float) -> dict[str, Any]:
@@ -121,3 +129,78 @@ def resonance_speeds(config: Mapping[str, Any], orders: int = 4) -> np.ndarray:
     f1 = simply_supported_frequency(b["E"] * b["I"], b["mass_per_length"], b["span_length"], 1)
     d = config["train"]["vehicle_types"][config["train"]["composition"][0]]["L"]
     return 3.6 * f1 * d / np.arange(1, orders + 1)
+
+
+def _sample_peaks(model: RunModel, x: np.ndarray, rails: Mapping[str, np.ndarray]
+                  ) -> np.ndarray | str:
+    """Largest mid-span deflection of every span (m) of one sample (what a Dask worker
+    runs); a failure comes back as its message (:func:`ttbpdem.batch.attempt_sample`)."""
+    out = attempt_sample(model, x, rails)
+    return out if isinstance(out, str) else out["bridge_midspan_deflection"].max(axis=0)
+
+
+def random_peak_deflection(config: Mapping[str, Any], speed_kmh: float,
+                           irregularities: xr.Dataset, threads: int = 1,
+                           contact_table: xr.Dataset | None = None) -> np.ndarray:
+    """Largest mid-span deflection of every span (m) for every sample of ``irregularities``
+    (the ``irregularities`` stage's file) with the train at ``speed_kmh``.
+
+    Returns
+    -------
+    ndarray, shape (n_points, n_spans)
+
+    Raises
+    ------
+    ttbpdem.batch.SampleFailure
+        If any sample failed, naming each by its point index.
+    """
+    cfg = _with_speed(config, speed_kmh)
+    point, args = sample_args(cfg, irregularities)
+    out = map_samples(_sample_peaks, build(cfg, contact_table), args, threads,
+                      cfg["dask"]["scheduler_address"], desc=f"{speed_kmh:g} km/h",
+                      dashboard=cfg["dask"]["dashboard"])
+    check_samples(point, out)
+    return np.stack(out)
+
+
+def coefficient_distribution(peaks: np.ndarray, probability: np.ndarray, static: np.ndarray,
+                             quantile: float, *, n_cells: int = 200, grid_margin: float = 0.1,
+                             limiter: Limiter = "superbee", cfl: float = 0.9
+                             ) -> dict[str, np.ndarray]:
+    """PDEM distribution of each span's dynamic coefficient ``max_t w / w_static``.
+
+    Parameters
+    ----------
+    peaks : ndarray, shape (n_points, n_spans)
+        The points' largest mid-span deflections, m (:func:`random_peak_deflection`).
+    probability : ndarray, shape (n_points,)
+        Their assigned probabilities (summing to 1).
+    static : ndarray, shape (n_spans,)
+        Largest static mid-span deflections, m (:func:`static_peak_deflection`).
+    quantile : float
+        In (0, 1): the upper quantile returned.
+    n_cells, grid_margin, limiter, cfl
+        The extreme-value grid and TVD scheme (:func:`ttbpdem.pdem.extreme_density`).
+
+    Returns
+    -------
+    dict of ndarray
+        ``grid`` and ``pdf`` (n_spans, n_cells): cell centres (1) and the density (1);
+        ``mean``, ``quantile``, ``std`` (n_spans,): of the density; ``point_mean``
+        (n_spans,): the points' weighted mean (the scheme's diffusion is the difference).
+    """
+    if not 0.0 < quantile < 1.0:
+        raise ValueError(f"quantile must be in (0, 1), got {quantile}")
+    coefficient = np.asarray(peaks, dtype=np.float64) / np.asarray(static, dtype=np.float64)
+    prob = np.asarray(probability, dtype=np.float64)
+    out: dict[str, list[Any]] = {key: [] for key in ("grid", "pdf", "mean", "std", "quantile",
+                                                     "point_mean")}
+    for z in coefficient.T:
+        grid = extreme_grid(z, n_cells, grid_margin)
+        pdf = extreme_density(z, prob, grid, limiter=limiter, cfl=cfl)
+        _, mean, std = density_moments(pdf, grid)
+        for key, value in (("grid", grid), ("pdf", pdf), ("mean", mean), ("std", std),
+                           ("quantile", density_quantiles(pdf, grid, quantile)),
+                           ("point_mean", float(prob @ z))):
+            out[key].append(value)
+    return {key: np.asarray(value, dtype=np.float64) for key, value in out.items()}

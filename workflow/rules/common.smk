@@ -52,6 +52,10 @@ SUMMARY = config["summary"]
 SUMMARY_RESPONSES = summary_responses(SUMMARY)
 # The efficiency study (config efficiency: section; ttbpdem.efficiency).
 EFFICIENCY = config["efficiency"]
+# The random speed sweep (config random_sweep: section; ttbpdem.sweep), at the smooth
+# sweep's speeds, each a job named by its speed in km/h.
+RANDOM_SWEEP = config["random_sweep"]
+SWEEP_SPEEDS = [f"{v:g}" for v in config["speed_sweep"]["speeds_kmh"]]
 
 
 def against_densities(wildcards):

@@ -446,9 +446,19 @@ properties:
       speeds_kmh:
         type: array
         minItems: 1
+        uniqueItems: true
         items: {$ref: "#/definitions/speed"}
         default: [100, 125, 150, 175, 200, 225, 250, 275, 300, 325, 350, 375, 400, 425, 450, 475, 500, 525, 550, 575, 600]
-        description: "speeds of the smooth-track sweep, km/h"
+        description: "speeds of the smooth-track sweep (and of the random one, random_sweep), km/h"
+
+  random_sweep:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: "the dynamic coefficient of the mid-span deflection on the random track against speed (Yu & Mao 2017, Fig. 19, ttbpdem.sweep): at every speed of speed_sweep.speeds_kmh the PDEM points run on their irregularities (one job a speed); the density of each span's coefficient follows by the equivalent extreme-value event (pdem.extreme_cells, grid_margin, limiter, cfl); made only where enabled (target random_sweep)"
+    properties:
+      enabled: {type: boolean, default: false, description: "make random_sweep.nc and figures/random_sweep.png in the default target"}
+      quantile: {type: number, exclusiveMinimum: 0.5, exclusiveMaximum: 1, default: 0.99, description: "upper quantile of the coefficient drawn beside its mean"}
 
   efficiency:
     type: object

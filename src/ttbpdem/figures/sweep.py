@@ -36,3 +36,32 @@ def plot_speed_sweep(ds: xr.Dataset, path: str | Path) -> Path:
     ax1.legend(fontsize=8)
     ax2.legend(fontsize=8, title="dotted: static", title_fontsize=8)
     return save(fig, path)
+
+
+def plot_random_sweep(ds: xr.Dataset, path: str | Path) -> Path:
+    """The dynamic coefficient of each span's mid-span deflection on the random track
+    against speed (Yu & Mao 2017, Fig. 19): the PDEM mean and upper quantile, the points'
+    range shaded, beside the smooth-track curve, with the resonance speeds ``f1 d / i``."""
+    style()
+    spans = ds["span"].values
+    fig, axes = plt.subplots(len(spans), 1, figsize=(9, 2.2 + 2.6 * len(spans)), sharex=True,
+                             squeeze=False)
+    level = f"{100 * ds.attrs['quantile']:g} %"
+    for ax, span in zip(axes[:, 0], spans, strict=True):
+        sel = ds.sel(span=span)
+        ax.fill_between(ds["speed"], sel["point_min"], sel["point_max"], color="C0", alpha=0.15,
+                        lw=0, label="range of the points")
+        ax.plot(ds["speed"], sel["mean"], color="C0", marker="o", ms=3, label="PDEM mean")
+        ax.plot(ds["speed"], sel["quantile"], color="C0", ls="--", label=f"PDEM {level} quantile")
+        ax.plot(ds["speed"], sel["smooth"], color="k", lw=1, label="smooth track")
+        for i, v in enumerate(ds.attrs["resonance_speeds_kmh"], start=1):
+            if ds["speed"].min() <= v <= ds["speed"].max():
+                ax.axvline(v, color="0.6", ls=":", lw=0.8)
+                ax.annotate(f"f1 d/{i}", (v, 1.0), rotation=90, fontsize=8, color="0.4",
+                            xytext=(2, 2), textcoords="offset points")
+        ax.set(ylabel=f"span {span}\ndynamic coefficient (-)")
+    axes[0, 0].set_title(f"Mid-span deflection against train speed on the random track (Fig. 19; "
+                         f"{ds.attrs['n_points']} PDEM points)", fontsize=10)
+    axes[0, 0].legend(fontsize=8, ncols=2)
+    axes[-1, 0].set(xlabel="train speed (km/h)")
+    return save(fig, path)

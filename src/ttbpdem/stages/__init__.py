@@ -9,8 +9,10 @@ Each stage family's module holds its stages' computations and their adapters
 
 - :mod:`.sampling`: ``points``, ``mcm_points``, ``irregularities``, ``mcm_irregularities``;
 - :mod:`.simulation`: ``contact_table``, ``contact_figures``, ``simulate``,
-  ``deterministic``, ``speed_sweep``;
-- :mod:`.statistics`: ``pdem``, ``mcm``, ``compare``, ``reliability``;
+  ``deterministic``;
+- :mod:`.sweep`: ``speed_sweep``, ``random_sweep_speed``, ``random_sweep``;
+- :mod:`.statistics`: ``pdem``, ``mcm``, ``compare``, ``reliability``, ``summary``;
+- :mod:`.efficiency`: ``efficiency_pdem``, ``efficiency``;
 - :mod:`.plots`: ``figures``, ``response_figures``, ``contact_position_figure``.
 
 :mod:`.jobs` is what an adapter is given (the :class:`Job`, the sample batches and

@@ -14,14 +14,14 @@ from collections.abc import Callable, Iterable, Mapping, Sequence
 from typing import Any
 
 from ..provenance import code_hash
-from . import efficiency, plots, sampling, simulation, statistics
+from . import efficiency, plots, sampling, simulation, statistics, sweep
 from .jobs import Job
 
 #: The adapter of each stage (a :class:`~ttbpdem.stages.jobs.Job` in, its files
 #: written), by name, in pipeline order.
 STAGES: dict[str, Callable[[Job], None]] = {
-    **sampling.STAGES, **simulation.STAGES, **statistics.STAGES, **efficiency.STAGES,
-    **plots.STAGES}
+    **sampling.STAGES, **simulation.STAGES, **sweep.STAGES, **statistics.STAGES,
+    **efficiency.STAGES, **plots.STAGES}
 
 #: Names of the stages, in pipeline order.
 STAGE_NAMES: tuple[str, ...] = tuple(STAGES)
@@ -53,6 +53,9 @@ READS: dict[str, tuple[str, ...]] = {
     "simulate": (*_SIMULATION, "dask.batch_size"),
     "deterministic": (*_SIMULATION, "deterministic"),
     "speed_sweep": (*_SIMULATION, "speed_sweep"),
+    "random_sweep_speed": _SIMULATION,
+    "random_sweep": ("random_sweep.quantile", "pdem.extreme_cells", "pdem.grid_margin",
+                     "pdem.limiter", "pdem.cfl"),
     "pdem": (*_SELECTION, "pdem", "points.n_points"),
     "mcm": (*_SELECTION, "pdem.n_cells", "pdem.grid_margin", "pdem.extreme_cells", "mcm",
             "points.mcm.n_samples"),
@@ -77,6 +80,7 @@ READS: dict[str, tuple[str, ...]] = {
 #: Runtime settings a stage is also given: where and how it runs, never a reason to
 #: re-run it (not params).
 RUNTIME: dict[str, tuple[str, ...]] = {"simulate": ("dask",), "speed_sweep": ("dask",),
+                                       "random_sweep_speed": ("dask",),
                                        "efficiency_pdem": ("dask",)}
 
 

@@ -1,7 +1,7 @@
 """Stages that run the model: the contact table (``contact_table``, its figures
-``contact_figures``), the sample batches (``simulate``), the smooth-track run with its
-static reference and modes (``deterministic``) and the speed sweep (``speed_sweep``),
-with their adapters.
+``contact_figures``), the sample batches (``simulate``) and the smooth-track run with its
+static reference and modes (``deterministic``), with their adapters. The speed sweeps are
+:mod:`.sweep`'s.
 """
 
 from __future__ import annotations
@@ -128,22 +128,10 @@ def _run_deterministic(job: Job) -> None:
     job.write(deterministic(job.config, job.contact_table()), "response")
 
 
-def _run_speed_sweep(job: Job) -> None:
-    from ..figures.sweep import plot_speed_sweep
-    from ..sweep import speed_sweep
-
-    config = job.config
-    ds = speed_sweep(config, np.asarray(config["speed_sweep"]["speeds_kmh"]), job.threads,
-                     config["dask"]["scheduler_address"], job.contact_table())
-    job.write(annotate(ds, title="Speed sweep on a smooth track"), "sweep")
-    plot_speed_sweep(ds, job.outputs["figure"])
-
-
 #: The adapters of this family's stages, by stage name.
 STAGES: dict[str, Callable[[Job], None]] = {
     "contact_table": _run_contact_table,
     "contact_figures": _run_contact_figures,
     "simulate": _run_simulate,
     "deterministic": _run_deterministic,
-    "speed_sweep": _run_speed_sweep,
 }
