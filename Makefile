@@ -13,7 +13,7 @@ export OPENBLAS_NUM_THREADS = 1
 export MKL_NUM_THREADS = 1
 export NUMBA_NUM_THREADS = 1
 
-.PHONY: run test smoke lint report bench paper lock clean
+.PHONY: run test smoke lint report bench paper speed-sweep lock clean
 
 # The exact versions of requirements.lock, then the package itself without resolving again.
 $(VENV)/.installed: pyproject.toml $(LOCK)
@@ -44,6 +44,9 @@ paper: $(VENV)/.installed  ## the paper's study: the German spectrum's densities
 	$(BIN)/snakemake --cores $(CORES) --configfile config/paper-german.yaml --until pdem
 	$(BIN)/snakemake --cores $(CORES) --configfile config/paper.yaml
 	$(BIN)/snakemake --cores 1 --configfile config/paper.yaml --report results/paper/report.html
+
+speed-sweep: $(VENV)/.installed  ## Fig. 19 by PDEM: the dynamic coefficient on the random track against speed (config/speed-sweep.yaml, about an hour on 2 cores)
+	$(BIN)/snakemake --cores $(CORES) --configfile config/speed-sweep.yaml -- random_sweep
 
 smoke: $(VENV)/.installed  ## the 2-core smoke workflows of CI, planar and spatial
 	$(BIN)/snakemake --cores 2 --configfile config/ci.yaml

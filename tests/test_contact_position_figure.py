@@ -16,7 +16,7 @@ import yaml
 
 from ttbpdem import layout
 from ttbpdem.config import load_config
-from ttbpdem.figures.contact_position import marked_times, pdf_sections
+from ttbpdem.figures.contact_position import marked_times, pdf_sections, zoom_range
 from ttbpdem.stages import mcm_stage, pdem_stage, run_stage, wheel_on_bridge
 from ttbpdem.storage import write_dataset
 
@@ -79,14 +79,34 @@ def test_the_stage_writes_the_figure(config, files, tmp_path, png_pixels):
     height, width, _ = rgb.shape
     assert width / height == pytest.approx(13.5 / 8.5, rel=0.01)  # the figure's figsize
     # (a), the upper half: the density's filled contours and colour bar, in the viridis
-    # colour map (measured: 2.1 % of the upper half's pixels; the band of contact
-    # positions is a few mm on a rail head of 72 mm)
+    # colour map. Zoomed to the density (zoom_range) they fill 16.3 % of the upper half's
+    # pixels (measured); drawn over the whole 72 mm head, as before the zoom, 2.1 %: the
+    # band of these contact positions is a few mm wide.
     viridis = plt.get_cmap("viridis")(np.linspace(0, 1, 256))[:, :3]
     upper = rgb[: height // 2].reshape(-1, 3)
     in_map = np.zeros(len(upper), dtype=bool)
     for colour in viridis[::8]:
         in_map |= np.abs(upper - colour).max(axis=-1) < 0.02
-    assert in_map.mean() > 0.01
+    assert in_map.mean() > 0.10
+
+
+def test_the_zoom_follows_the_density_not_its_brief_excursions():
+    # N(0.02 mm, 0.03 mm) at every time on a 4 mm grid: the central 99 % interval is
+    # 0.02 -+ 2.5758 * 0.03 mm, widened by 25 % of its width on each side
+    e = np.linspace(-2.0, 2.0, 2001)
+    core = np.exp(-0.5 * ((e - 0.02) / 0.03) ** 2) / (0.03 * np.sqrt(2 * np.pi))
+    pdf = np.tile(core, (100, 1))
+    half = 2.5758 * 0.03
+    want = (0.02 - half - 0.5 * half, 0.02 + half + 0.5 * half)
+    np.testing.assert_allclose(zoom_range(e, pdf), want, atol=2 * (e[1] - e[0]))
+    # a 1.5 mm excursion of the whole distribution at one of the 100 times (under the 2 %
+    # of the record that ZOOM_TIME_SHARE = 0.96 leaves out at each end): the same zoom
+    pdf[50] = np.exp(-0.5 * ((e + 1.5) / 0.03) ** 2) / (0.03 * np.sqrt(2 * np.pi))
+    np.testing.assert_allclose(zoom_range(e, pdf), want, atol=2 * (e[1] - e[0]))
+    # a distribution over the whole head: the head and 6 mm beyond it, no more
+    wide = np.linspace(-60.0, 60.0, 1201)
+    flat = np.tile(np.where(np.abs(wide) < 50.0, 0.01, 0.0), (10, 1))
+    assert zoom_range(wide, flat) == (-42.0, 42.0)
 
 
 def test_the_stage_refuses_another_variable(config, files, tmp_path):

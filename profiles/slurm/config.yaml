@@ -20,6 +20,7 @@ default-resources:
 set-threads:
   simulate: 8               # Dask workers per batch job
   speed_sweep: 8
+  random_sweep_speed: 8
   efficiency_pdem: 8
 
 set-resources:
@@ -61,6 +62,12 @@ set-resources:
     # 1.16-1.84 GB for 101-809 points of the spatial default on 2 workers (config/efficiency.yaml)
     mem_mb: (1500 + 300 * threads) * attempt
     runtime: 120 * attempt
+  random_sweep_speed:
+    # 0.91-0.92 GB for the 400 points of config/speed-sweep.yaml on 2 workers (only the
+    # peaks are kept); 60-190 s a speed there
+    mem_mb: (600 + 300 * threads) * attempt
+    runtime: 60 * attempt
+  random_sweep: {mem_mb: 500 * attempt}         # 337 MB measured (the tiny test config)
   efficiency:               # 3.07 GB for 991 MB of MCM batches (3200 samples)
     mem_mb: (400 + 3.5 * input.size_mb) * attempt
     runtime: 30 * attempt

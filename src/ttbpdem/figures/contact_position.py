@@ -2,9 +2,15 @@
 
 One figure per response of variable ``contact_position_on_rail``: (a) the time-varying
 density ``p(e, t)`` of the contact's lateral position ``e`` on the rail head (mm from the
-head's centre line, positive to the field side) as filled contours over the whole rail
-head, with the centre line, the head's edges and five marked times A-E; (b) the PDEM
-density at A-E against the histogram of the MCM samples at the same times.
+head's centre line, positive to the field side) as filled contours, zoomed to where the
+density is (:func:`zoom_range`), beside the whole rail head as context with the zoomed
+band marked on it, with the centre line and five marked times A-E; (b) the PDEM density at
+A-E against the histogram of the MCM samples at the same times.
+
+On the default pair (LMA wheel, CHN60 rail at 1:40) the contact stays within about 0.1 mm
+of the head's centre line while the wheelset moves by millimetres: the rail is touched at
+its crown and the contact moves on the wheel instead (studies/2026-12-25-contact-position/).
+Drawn over the whole 72 mm head the band is a line one pixel wide, hence the zoom.
 
 The contours are drawn on a logarithmic scale over three decades below the peak: the
 contact runs in a narrow band while the rare excursions towards the flange (where wear
@@ -26,8 +32,10 @@ import numpy as np  # noqa: E402
 import xarray as xr  # noqa: E402
 from matplotlib.colors import LogNorm  # noqa: E402
 from matplotlib.figure import SubFigure  # noqa: E402
+from matplotlib.patches import ConnectionPatch  # noqa: E402
 from numpy.typing import ArrayLike  # noqa: E402
 
+from ..pdem import density_quantiles  # noqa: E402
 from .style import save, style  # noqa: E402
 
 #: Width of the rail head, mm (60 kg/m rail; Yu & Mao 2017, Fig. 14b).
@@ -36,6 +44,10 @@ RAIL_HEAD_WIDTH = 72.0
 MARKS = ("A", "B", "C", "D", "E")
 #: Decades of density below the peak that the contours show.
 DECADES = 3.0
+#: Panel (a) is zoomed to where the density's central ZOOM_PROBABILITY interval lies for
+#: ZOOM_TIME_SHARE of the record (:func:`zoom_range`).
+ZOOM_PROBABILITY = 0.99
+ZOOM_TIME_SHARE = 0.96
 
 _MM = 1e3                                           # mm per m
 _PDEM = {"color": "#1f4e9c", "lw": 1.6, "label": "PDEM"}
@@ -131,8 +143,57 @@ def _bin_edges(samples: np.ndarray, lo: float, hi: float) -> np.ndarray:
     return np.linspace(lo, hi, n + 1)
 
 
+def zoom_range(e: ArrayLike, pdf: ArrayLike, half_width: float = RAIL_HEAD_WIDTH / 2.0,
+               probability: float = ZOOM_PROBABILITY, share: float = ZOOM_TIME_SHARE
+               ) -> tuple[float, float]:
+    """The range of ``e`` that panel (a) draws, mm: where the density's central
+    ``probability`` interval lies for ``share`` of the record (the lower end's
+    ``(1 - share) / 2`` quantile over time, the upper end's ``(1 + share) / 2``), widened by
+    25 % on each side (at least two grid cells), within the rail head and the 6 mm beyond
+    its edges that the whole-head view shows. A brief excursion (on the default case, 1 % of
+    the points running 1-2 mm towards the gauge side in the last 0.1 s) runs off the panel's
+    edge and shows in the sections (b).
+
+    Parameters
+    ----------
+    e : array_like, shape (n_e,)
+        The density's grid, mm.
+    pdf : array_like, shape (n_time, n_e)
+        ``p(e, t)``, mm-1.
+    half_width : float
+        Half the rail head's width, mm.
+    probability, share : float
+        In (0, 1].
+    """
+    g = np.asarray(e, dtype=float)
+    tail = 0.5 * (1.0 - probability)
+    limits = np.array([density_quantiles(p, g, [tail, 1.0 - tail])
+                       for p in np.asarray(pdf, dtype=float) if p.sum() > 0])
+    lo = float(np.quantile(limits[:, 0], 0.5 * (1.0 - share)))
+    hi = float(np.quantile(limits[:, 1], 0.5 * (1.0 + share)))
+    pad = max(0.25 * (hi - lo), 2.0 * (g[1] - g[0]))
+    edge = half_width + 6.0
+    return max(lo - pad, -edge), min(hi + pad, edge)
+
+
+def _rail_head(ax: plt.Axes, zoom: tuple[float, float]) -> None:
+    """The whole rail head beside panel (a): its width, centre line and the zoomed band."""
+    half = RAIL_HEAD_WIDTH / 2.0
+    ax.axhspan(-half, half, color="0.8", lw=0)
+    ax.axhline(0.0, color="k", lw=0.9, ls="-.")
+    ax.axhspan(*zoom, color="#c8453a", lw=0)
+    ax.plot([0.5, 0.5], zoom, color="#c8453a", lw=3.0, solid_capstyle="butt")
+    ax.set_ylim(-half - 6.0, half + 6.0)
+    ax.set_xlim(0.0, 1.0)
+    ax.set_xticks([])
+    ax.set_ylabel("rail head, whole width [mm]\n(+ field side, $-$ gauge side)", fontsize=8)
+    ax.set_title("rail head", fontsize=8)
+    ax.tick_params(labelsize=8)
+    ax.grid(False)
+
+
 def _contours(ax: plt.Axes, fig: plt.Figure | SubFigure, pdem_ds: xr.Dataset, times: np.ndarray,
-              on_bridge: tuple[float, float]) -> None:
+              on_bridge: tuple[float, float], zoom: tuple[float, float]) -> None:
     half = RAIL_HEAD_WIDTH / 2.0
     e = pdem_ds["u"].values * _MM
     pdf = pdem_ds["pdf"].values.T / _MM
@@ -143,25 +204,28 @@ def _contours(ax: plt.Axes, fig: plt.Figure | SubFigure, pdem_ds: xr.Dataset, ti
     fig.colorbar(cs, ax=ax, pad=0.01, label="probability density [mm$^{-1}$]",
                  ticks=10.0 ** np.arange(np.ceil(np.log10(levels[0])), np.log10(top) + 1e-9))
     ax.axhline(0.0, color="k", lw=0.9, ls="-.")
-    ax.text(pdem_ds["time"].values[0], 0.8, " rail-head centre line", fontsize=8,
+    on_top = ax.get_xaxis_transform()                # x in data, y in axes fractions
+    ax.text(pdem_ds["time"].values[0], 0.0, " rail-head centre line", fontsize=8,
             va="bottom")
     for sign, side in ((1.0, "field side"), (-1.0, "gauge side")):
-        ax.axhline(sign * half, color="0.35", lw=1.0)
-        ax.axhspan(sign * half, sign * (half + 6.0), color="0.88", lw=0)
-        ax.text(pdem_ds["time"].values[-1], sign * (half + 3.0), f"beyond the rail head "
-                f"({side}) ", fontsize=8, ha="right", va="center", color="0.3")
+        if zoom[0] < sign * half < zoom[1]:
+            ax.axhline(sign * half, color="0.35", lw=1.0)
+            ax.axhspan(sign * half, sign * (half + 6.0), color="0.88", lw=0)
+            ax.text(pdem_ds["time"].values[-1], sign * (half + 3.0), f"beyond the rail head "
+                    f"({side}) ", fontsize=8, ha="right", va="center", color="0.3")
     for mark, t in zip(MARKS, times, strict=True):
         ax.axvline(t, color="k", lw=0.8, ls="--")
-        ax.text(t, half - 1.0, f" {mark}", fontsize=10, fontweight="bold", va="top")
+        ax.text(t, 0.97, f" {mark}", fontsize=10, fontweight="bold", va="top",
+                transform=on_top)
     enter, leave = on_bridge
-    ax.annotate("", xy=(enter, -half + 3.0), xytext=(leave, -half + 3.0),
+    ax.annotate("", xy=(enter, 0.06), xytext=(leave, 0.06), xycoords=on_top,
                 arrowprops={"arrowstyle": "<->", "color": "0.2", "lw": 0.9})
-    ax.text(0.5 * (enter + leave), -half + 4.0, "wheel on the bridge", fontsize=8,
-            ha="center", va="bottom")
-    ax.set_ylim(-half - 6.0, half + 6.0)
+    ax.text(0.5 * (enter + leave), 0.08, "wheel on the bridge", fontsize=8,
+            ha="center", va="bottom", transform=on_top)
+    ax.set_ylim(*zoom)
     ax.set_xlim(pdem_ds["time"].values[0], pdem_ds["time"].values[-1])
     ax.set_xlabel("time [s]")
-    ax.set_ylabel("contact position e [mm]\n(+ field side, $-$ gauge side)")
+    ax.set_ylabel("contact position e [mm], zoomed\n(+ field side, $-$ gauge side)")
     ax.grid(False)
 
 
@@ -227,9 +291,17 @@ def plot_contact_position(pdem_ds: xr.Dataset, mcm_ds: xr.Dataset, mcm_samples: 
     style()
     fig = plt.figure(figsize=(13.5, 8.5), layout="constrained")
     upper, lower = fig.subfigures(2, 1, height_ratios=(1.25, 1.0), hspace=0.04)
-    top = upper.subplots()
-    _contours(top, upper, pdem_ds, times, on_bridge)
-    upper.suptitle("(a) PDF of the contact position over the rail head (PDEM)", fontsize=11)
+    head, top = upper.subplots(1, 2, width_ratios=(1, 14))
+    zoom = zoom_range(pdem_ds["u"].values * _MM, pdem_ds["pdf"].values / _MM)
+    _rail_head(head, zoom)
+    _contours(top, upper, pdem_ds, times, on_bridge, zoom)
+    for y_head, y_top in ((zoom[1], 1.0), (zoom[0], 0.0)):    # the band, opened up
+        upper.add_artist(ConnectionPatch(xyA=(1.0, y_head), coordsA=head.transData,
+                                         xyB=(0.0, y_top), coordsB=top.transAxes,
+                                         color="#c8453a", lw=0.8))
+    upper.suptitle(f"(a) PDF of the contact position on the rail head (PDEM), zoomed to "
+                   f"{zoom[0]:.2g} to {zoom[1]:.2g} mm of the {RAIL_HEAD_WIDTH:g} mm head",
+                   fontsize=11)
     axes = lower.subplots(1, len(MARKS))
     _sections(axes, pdem_ds, mcm_ds, samples, times, where)
     handles = {label: h for ax in axes for h, label in zip(*ax.get_legend_handles_labels(),
