@@ -57,8 +57,9 @@ def plot_random_sweep(ds: xr.Dataset, path: str | Path) -> Path:
         for i, v in enumerate(ds.attrs["resonance_speeds_kmh"], start=1):
             if ds["speed"].min() <= v <= ds["speed"].max():
                 ax.axvline(v, color="0.6", ls=":", lw=0.8)
-                ax.annotate(f"f1 d/{i}", (v, 1.0), rotation=90, fontsize=8, color="0.4",
-                            xytext=(2, 2), textcoords="offset points")
+                ax.annotate(f"f1 d/{i}", (v, 0.02), xycoords=ax.get_xaxis_transform(),
+                            rotation=90, fontsize=8, color="0.4", xytext=(2, 0),
+                            textcoords="offset points")
         ax.set(ylabel=f"span {span}\ndynamic coefficient (-)")
     axes[0, 0].set_title(f"Mid-span deflection against train speed on the random track (Fig. 19; "
                          f"{ds.attrs['n_points']} PDEM points)", fontsize=10)
