@@ -45,7 +45,7 @@ paper: $(VENV)/.installed  ## the paper's study: the German spectrum's densities
 	$(BIN)/snakemake --cores $(CORES) --configfile config/paper.yaml
 	$(BIN)/snakemake --cores 1 --configfile config/paper.yaml --report results/paper/report.html
 
-speed-sweep: $(VENV)/.installed  ## Fig. 19 by PDEM: the dynamic coefficient on the random track against speed (config/speed-sweep.yaml, about an hour on 2 cores)
+speed-sweep: $(VENV)/.installed  ## Fig. 19 by PDEM: the dynamic coefficient on the random track against speed (config/speed-sweep.yaml, 54 min on 2 cores)
 	$(BIN)/snakemake --cores $(CORES) --configfile config/speed-sweep.yaml -- random_sweep
 
 smoke: $(VENV)/.installed  ## the 2-core smoke workflows of CI, planar and spatial

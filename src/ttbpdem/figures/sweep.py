@@ -41,7 +41,8 @@ def plot_speed_sweep(ds: xr.Dataset, path: str | Path) -> Path:
 def plot_random_sweep(ds: xr.Dataset, path: str | Path) -> Path:
     """The dynamic coefficient of each span's mid-span deflection on the random track
     against speed (Yu & Mao 2017, Fig. 19): the PDEM mean and upper quantile, the points'
-    range shaded, beside the smooth-track curve, with the resonance speeds ``f1 d / i``."""
+    range shaded, beside the smooth-track curve (wide and grey, under the mean, which it
+    nearly equals), with the resonance speeds ``f1 d / i``."""
     style()
     spans = ds["span"].values
     fig, axes = plt.subplots(len(spans), 1, figsize=(9, 2.2 + 2.6 * len(spans)), sharex=True,
@@ -51,9 +52,9 @@ def plot_random_sweep(ds: xr.Dataset, path: str | Path) -> Path:
         sel = ds.sel(span=span)
         ax.fill_between(ds["speed"], sel["point_min"], sel["point_max"], color="C0", alpha=0.15,
                         lw=0, label="range of the points")
+        ax.plot(ds["speed"], sel["smooth"], color="k", lw=2.8, alpha=0.35, label="smooth track")
         ax.plot(ds["speed"], sel["mean"], color="C0", marker="o", ms=3, label="PDEM mean")
         ax.plot(ds["speed"], sel["quantile"], color="C0", ls="--", label=f"PDEM {level} quantile")
-        ax.plot(ds["speed"], sel["smooth"], color="k", lw=1, label="smooth track")
         for i, v in enumerate(ds.attrs["resonance_speeds_kmh"], start=1):
             if ds["speed"].min() <= v <= ds["speed"].max():
                 ax.axvline(v, color="0.6", ls=":", lw=0.8)
