@@ -116,6 +116,7 @@ def test_planar_fast_solver_matches_the_exact_one(cars, spans):
     assert max(errors.values()) < 1e-4
 
 
+@pytest.mark.slow  # 7 s each: a sweep of window lengths, both solvers
 @pytest.mark.parametrize("key, other", [("window_behind", "window_ahead"),
                                         ("window_ahead", "window_behind")])
 def test_planar_window_sweep_the_error_falls_and_the_default_meets_the_tolerance(key, other):

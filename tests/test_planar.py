@@ -88,6 +88,7 @@ def test_moving_force_matches_fryba_series(alpha):
     assert error < 0.01 * static
 
 
+@pytest.mark.slow  # 8 s each: a long free decay
 @pytest.mark.parametrize("contact", ["hertz", "rigid"])
 def test_sprung_mass_matches_modal_reference(contact):
     # Yang & Yau (1997): L = 25 m, E = 2.943e10 Pa, I = 3.81 m4, m = 2303 kg/m,

@@ -83,6 +83,7 @@ def test_density_exceedance_is_exact_for_cell_averages():
             1.0 - above, abs=1e-14)
 
 
+@pytest.mark.slow  # 10 s: the coverage of many intervals
 def test_binomial_interval_known_values_and_coverage():
     # k = 0 of n: the upper end solves (1 - p)^n = alpha / 2.
     lo, hi = reliability.binomial_interval(0, 40)
