@@ -454,15 +454,16 @@ def cdf_from_density(pdf: ArrayLike, grid: ArrayLike) -> NDArray[np.float64]:
 
 
 def density_quantiles(pdf: ArrayLike, grid: ArrayLike, q: ArrayLike) -> NDArray[np.float64]:
-    """Quantiles of a density on a grid: the trapezoidal CDF through the cell centres,
-    normalised to end at 1 (the scheme's mass is 1 to its rounding), linearly interpolated.
+    """Quantiles of a density on a uniform grid: its CDF at the cell centres
+    (:func:`cdf_from_density`), normalised to end at 1 (the scheme's mass is 1 to its
+    rounding), linearly interpolated.
 
     Parameters
     ----------
     pdf : array_like, shape (n,)
         Density at the cell centres ``grid`` (1/unit).
     grid : array_like, shape (n,)
-        Increasing cell centres (unit).
+        Uniform cell centres (unit).
     q : array_like
         Probabilities in [0, 1].
 
@@ -471,14 +472,13 @@ def density_quantiles(pdf: ArrayLike, grid: ArrayLike, q: ArrayLike) -> NDArray[
     ndarray, the shape of ``q``
         In the unit of ``grid``.
     """
-    p, u = np.asarray(pdf, dtype=np.float64), np.asarray(grid, dtype=np.float64)
-    if p.ndim != 1 or p.shape != u.shape:
-        raise ValueError(f"pdf and grid must be 1-D of one length, got {p.shape}, {u.shape}")
+    if np.ndim(pdf) != 1:
+        raise ValueError(f"pdf must be 1-D, got shape {np.shape(pdf)}")
     prob = np.asarray(q, dtype=np.float64)
     if np.any((prob < 0.0) | (prob > 1.0)):
         raise ValueError(f"probabilities must lie in [0, 1], got {q}")
-    cdf = np.concatenate([[0.0], np.cumsum(0.5 * (p[1:] + p[:-1]) * np.diff(u))])
-    return np.interp(prob, cdf / cdf[-1], u)
+    cdf = cdf_from_density(pdf, grid)
+    return np.interp(prob, cdf / cdf[-1], np.asarray(grid, dtype=np.float64))
 
 
 def pdem_response(u: ArrayLike, time: ArrayLike, probability: ArrayLike, *,
