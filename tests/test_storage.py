@@ -96,6 +96,50 @@ def test_batches_tile_their_sample_set(batches):
     np.testing.assert_array_equal(open_batches(batches, n_points=9)["a"].values, np.arange(9.0))
 
 
+def _wheel_batch(points, batch):
+    """A batch of two spatial-like output variables: a car-body series on ``vehicle`` and a
+    wheel series on ``vehicle, wheelset, side``, with values that name their indices."""
+    dims = ("point", "time", "vehicle", "wheelset", "side")
+    shape = (points.size, 5, 8, 4, 2)
+    wheel = (np.arange(np.prod(shape[1:])).reshape(shape[1:]) + 1000.0 * points[:, None, None,
+                                                                               None, None])
+    coords = {"point": ("point", points), "time": ("time", 0.1 * np.arange(5)),
+              "vehicle": ("vehicle", np.arange(1, 9)), "wheelset": ("wheelset", np.arange(1, 5)),
+              "side": ("side", ["left", "right"])}
+    return xr.Dataset({"force": (dims, wheel, {"units": "N", "long_name": "force"}),
+                       "body": (dims[:3], wheel[..., 0, 0], {"units": "m", "long_name": "body"}),
+                       "other": (dims[:3], -wheel[..., 0, 0], {"units": "m", "long_name": "o"})},
+                      coords=coords, attrs={"batch": batch})
+
+
+def test_batches_load_only_the_series_their_responses_read(tmp_path):
+    """The statistics stages read a few series of batches that hold every vehicle's and
+    wheel's (12 GB for the paper's 9999 samples): ``sample_batches`` loads the responses'
+    variables at the indices they select, and each response's series is the same as from
+    the whole set, to the bit."""
+    from ttbpdem.stages.jobs import sample_batches, select_response
+
+    folder = tmp_path / "samples" / "mcm"
+    paths = [str(write_dataset(_wheel_batch(np.arange(3 * b, 3 * b + 3), b),
+                               folder / f"batch-{b:04d}.nc")) for b in range(3)]
+    responses = {"f": {"variable": "force", "vehicle": 3, "wheelset": 1, "side": "left"},
+                 "g": {"variable": "force", "vehicle": 1, "wheelset": 1, "side": "right"},
+                 "b": {"variable": "body", "vehicle": 4}}
+    config = {"points": {"mcm": {"n_samples": 9}}, "responses": responses}
+    whole = open_batches(paths, n_points=9)
+    part = sample_batches(config, "mcm", paths)
+    assert set(part.data_vars) == {"force", "body"}
+    assert part.sizes["vehicle"] == 3 and part.sizes["wheelset"] == 1 and part.sizes["side"] == 2
+    assert sum(da.nbytes for da in part.data_vars.values()) == 8 * 9 * 5 * (3 * 1 * 2 + 3)
+    for spec in responses.values():
+        np.testing.assert_array_equal(select_response(part, spec).values,
+                                      select_response(whole, spec).values)
+        assert select_response(part, spec).attrs == select_response(whole, spec).attrs
+    one = sample_batches(config, "mcm", paths, ["g"])
+    assert list(one.data_vars) == ["force"] and one.sizes["vehicle"] == 1
+    assert one["force"].sel(vehicle=1, wheelset=1, side="right", time=0.2)[4] == 4000.0 + 128 + 1
+
+
 def test_batch_overwritten_by_a_copy_of_another_is_refused_by_name(batches):
     shutil.copy(batches[0], batches[1])
     with pytest.raises(BatchMismatchError, match=rf"batch-0001\.nc holds batch 0, not batch 1 "

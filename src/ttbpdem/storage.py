@@ -14,7 +14,7 @@ import json
 import os
 import re
 import shlex
-from collections.abc import Iterator, Mapping, Sequence
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
@@ -326,8 +326,8 @@ def _batch_index(path: str) -> tuple[np.ndarray, int | None]:
         return ds["point"].values, None if batch is None else int(batch)
 
 
-def open_batches(paths: Sequence[str | os.PathLike[str]], n_points: int | None = None
-                 ) -> xr.Dataset:
+def open_batches(paths: Sequence[str | os.PathLike[str]], n_points: int | None = None,
+                 select: Callable[[xr.Dataset], xr.Dataset] | None = None) -> xr.Dataset:
     """Concatenate per-batch sample files along ``point`` (loaded into memory).
 
     Parameters
@@ -336,6 +336,11 @@ def open_batches(paths: Sequence[str | os.PathLike[str]], n_points: int | None =
         The batch files of one sample set (``samples/SET/batch-NNNN.nc``).
     n_points : int, optional
         The size of the sample set, checked against the points the files hold.
+    select : callable, optional
+        Applied to the files' lazily opened concatenation before it is loaded, so that only
+        what it keeps is held in memory (e.g. :func:`ttbpdem.stages.jobs.response_subset`):
+        a run's batches hold every output variable of every vehicle and wheel, which for
+        the paper's 9999 samples is many times the memory of the series a stage reads.
 
     Raises
     ------
@@ -358,7 +363,7 @@ def open_batches(paths: Sequence[str | os.PathLike[str]], n_points: int | None =
             join="override",
             engine=ENGINE,
         ) as ds:
-            return ds.load()
+            return (ds if select is None else select(ds)).load()
     except (OSError, RuntimeError, AttributeError) as err:
         if _is_damage(err):  # a file whose header reads but whose data do not: which one?
             for name in names:

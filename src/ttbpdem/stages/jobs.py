@@ -73,17 +73,45 @@ def batch_wall_time(paths: Sequence[str]) -> float:
     return sum((float(read_attributes(path)["wall_time_s"]) for path in paths), 0.0)
 
 
-def sample_batches(config: Mapping[str, Any], sampleset: str,
-                   paths: Sequence[str]) -> xr.Dataset:
+#: The dimensions a response selects one index of (``responses.NAME.span`` ...).
+SELECTED_DIMS = ("span", "vehicle", "wheelset", "side")
+
+
+def response_subset(samples: xr.Dataset, specs: Iterable[Mapping[str, Any]]) -> xr.Dataset:
+    """The part of a sample set that the responses ``specs`` read: their variables, cut
+    to the indices the responses select along ``span``, ``vehicle``, ``wheelset`` and
+    ``side`` (the dimensions kept, so :func:`select_response` works on the part as on
+    the whole set; one set of indices a dimension, so the variables stay aligned).
+    Lazy where ``samples`` is."""
+    specs = list(specs)
+    index: dict[str, list[Any]] = {}
+    for spec in specs:
+        for dim in SELECTED_DIMS:
+            if dim in spec and spec[dim] not in index.setdefault(dim, []):
+                index[dim].append(spec[dim])
+    part = samples[list(dict.fromkeys(spec["variable"] for spec in specs))]
+    return part.sel({dim: values for dim, values in index.items() if dim in part.dims})
+
+
+def sample_batches(config: Mapping[str, Any], sampleset: str, paths: Sequence[str],
+                   responses: Iterable[str] | None = None) -> xr.Dataset:
     """The batch files ``paths`` of sample set ``sampleset``, checked to tile its
     configured size (:func:`ttbpdem.storage.open_batches`): ``points.n_points`` for
-    ``pdem``, ``points.mcm.n_samples`` for ``mcm``."""
+    ``pdem``, ``points.mcm.n_samples`` for ``mcm``.
+
+    Only what the configured ``responses`` (default: all of ``config["responses"]``)
+    read is loaded (:func:`response_subset`): the batches of the paper's 9999 MCM
+    samples hold about 12 GB of series, the few a stage reads a small part of it.
+    """
     sec = config["points"]
     n = sec["n_points"] if sampleset == "pdem" else sec["mcm"]["n_samples"]
-    return open_batches(paths, n_points=int(n))
+    names = config["responses"] if responses is None else responses
+    specs = [config["responses"][name] for name in names]
+    return open_batches(paths, n_points=int(n),
+                        select=lambda samples: response_subset(samples, specs))
 
 
 def select_response(samples: xr.Dataset, spec: Mapping[str, Any]) -> xr.DataArray:
     """The (point, time) series of one configured response (``responses.NAME``)."""
-    index = {k: spec[k] for k in ("span", "vehicle", "wheelset", "side") if k in spec}
+    index = {k: spec[k] for k in SELECTED_DIMS if k in spec}
     return samples[spec["variable"]].sel(index).transpose("point", "time")

@@ -39,7 +39,7 @@ def _run_response_figures(job: Job) -> None:
     from ..figures.pdem import plot_response
 
     name = job.wildcards["response"]
-    samples = select_response(sample_batches(job.config, "mcm", job.paths("samples")),
+    samples = select_response(sample_batches(job.config, "mcm", job.paths("samples"), [name]),
                               job.config["responses"][name])
     plot_response(read_dataset(job.inputs["pdem"]), read_dataset(job.inputs["mcm"]),
                   Path(job.outputs["surface"]).parent, name, mcm_samples=samples.values)
@@ -53,7 +53,8 @@ def _run_contact_position_figure(job: Job) -> None:
     if spec["variable"] != "contact_position_on_rail":
         raise ValueError(f"response {name!r} is a {spec['variable']}, not a "
                          "contact_position_on_rail")
-    samples = select_response(sample_batches(job.config, "mcm", job.paths("samples")), spec)
+    samples = select_response(sample_batches(job.config, "mcm", job.paths("samples"), [name]),
+                              spec)
     plot_contact_position(read_dataset(job.inputs["pdem"]), read_dataset(job.inputs["mcm"]),
                           samples.values, job.outputs["figure"],
                           on_bridge=wheel_on_bridge(job.config, spec),

@@ -14,12 +14,11 @@ import numpy as np
 import xarray as xr
 
 from ..storage import annotate, read_dataset
-from .jobs import Job, batch_wall_time, sample_batches, select_response
+from .jobs import SELECTED_DIMS, Job, batch_wall_time, sample_batches, select_response
 
 
 def _describe_selection(spec: Mapping[str, Any], long_name: str) -> str:
-    where = ", ".join(f"{k} {spec[k]}" for k in ("span", "vehicle", "wheelset", "side")
-                      if k in spec)
+    where = ", ".join(f"{k} {spec[k]}" for k in SELECTED_DIMS if k in spec)
     return f"{long_name} ({where})"
 
 
@@ -124,14 +123,15 @@ def reliability_stage(config: Mapping[str, Any], pdem_samples: xr.Dataset,
 def _run_pdem(job: Job) -> None:
     paths = job.paths("samples")
     ds = pdem_stage(job.config, job.wildcards["response"],
-                    sample_batches(job.config, "pdem", paths),
+                    sample_batches(job.config, "pdem", paths, [job.wildcards["response"]]),
                     read_dataset(job.inputs["points"]), batch_wall_time(paths))
     job.write(ds, "density")
 
 
 def _run_mcm(job: Job) -> None:
     paths = job.paths("samples")
-    ds = mcm_stage(job.config, job.wildcards["response"], sample_batches(job.config, "mcm", paths),
+    name = job.wildcards["response"]
+    ds = mcm_stage(job.config, name, sample_batches(job.config, "mcm", paths, [name]),
                    batch_wall_time(paths))
     job.write(ds, "statistics")
 
