@@ -13,7 +13,7 @@ export OPENBLAS_NUM_THREADS = 1
 export MKL_NUM_THREADS = 1
 export NUMBA_NUM_THREADS = 1
 
-.PHONY: run test smoke lint report bench paper speed-sweep lock clean
+.PHONY: run test smoke lint report bench paper speed-sweep studies-tables lock clean
 
 # The exact versions of requirements.lock, then the package itself without resolving again.
 $(VENV)/.installed: pyproject.toml $(LOCK)
@@ -48,13 +48,16 @@ paper: $(VENV)/.installed  ## the paper's study: the German spectrum's densities
 speed-sweep: $(VENV)/.installed  ## Fig. 19 by PDEM: the dynamic coefficient on the random track against speed (config/speed-sweep.yaml, 54 min on 2 cores)
 	$(BIN)/snakemake --cores $(CORES) --configfile config/speed-sweep.yaml -- random_sweep
 
+studies-tables: $(VENV)/.installed  ## the README's paper tables, from the tables committed under studies/
+	$(BIN)/python studies/tables.py
+
 smoke: $(VENV)/.installed  ## the 2-core smoke workflows of CI, planar and spatial
 	$(BIN)/snakemake --cores 2 --configfile config/ci.yaml
 	$(BIN)/snakemake --cores 2 --configfile config/spatial-ci.yaml
 
 lint: $(VENV)/.installed
 	$(BIN)/snakemake --lint
-	$(BIN)/ruff check src tests benchmarks
+	$(BIN)/ruff check src tests benchmarks studies
 
 report: $(VENV)/.installed  ## Snakemake's report of a finished run, every figure with its caption
 	$(BIN)/snakemake --cores 1 --configfile $(CONFIG) --report $(REPORT)

@@ -4,6 +4,7 @@ rule itself on a tiny config in tests/test_pipeline.py."""
 from __future__ import annotations
 
 import numpy as np
+import pandas as pd
 import pytest
 import xarray as xr
 from scipy import stats
@@ -186,3 +187,16 @@ def test_the_paper_studys_summary_reads_the_german_run():
                          cwd=root, capture_output=True, text=True)
     assert res.returncode != 0
     assert "results/paper-german/pdem/carbody3_displacement.nc" in res.stdout + res.stderr
+
+
+def test_markdown_table_numbers_blanks_and_pipes():
+    """The summary as a Markdown table: numbers to the stated significant digits, a missing
+    value blank, a ``|`` in a note escaped so the row keeps its columns."""
+    from ttbpdem.summary import markdown_table
+
+    frame = pd.DataFrame({"quantity": ["a | b", "c"], "paper": [1.84, 31.0],
+                          "ours": [np.nan, 0.0343638]})
+    text = markdown_table(frame)
+    assert text.splitlines() == ["| quantity | paper | ours |", "| --- | --- | --- |",
+                                 "| a \\| b | 1.84 |  |", "| c | 31 | 0.0344 |"]
+    assert markdown_table(frame, digits=5).splitlines()[3] == "| c | 31 | 0.034364 |"

@@ -34,7 +34,7 @@ from .modes import GIRDER_SHARE
 from .pdem import density_quantiles
 
 __all__ = ["COLUMNS", "paper_values", "central_interval", "window_range", "peak_speeds",
-           "bridge_frequencies", "paper_time", "summary_table"]
+           "bridge_frequencies", "paper_time", "summary_table", "markdown_table"]
 
 #: The columns of the summary table.
 COLUMNS = ("quantity", "paper", "ours", "ratio", "units", "note")
@@ -270,3 +270,30 @@ def summary_table(section: Mapping[str, Any], *, spectrum: str, bridge_entry: fl
                          if name else "none of its kind among the deterministic stage's "
                          "modes (deterministic.n_modes)"))
     return pd.DataFrame(rows, columns=list(COLUMNS))
+
+
+def _cell(value: Any, digits: int) -> str:
+    """A table cell: a number to ``digits`` significant digits, blank where missing."""
+    if isinstance(value, str):
+        return value.replace("|", "\\|")
+    if value is None or not np.isfinite(value):
+        return ""
+    return f"{float(value):.{digits}g}"
+
+
+def markdown_table(frame: pd.DataFrame, digits: int = 3) -> str:
+    """A table (e.g. :func:`summary_table`'s) as Markdown, its numbers to ``digits``
+    significant digits and a missing value a blank cell (GitHub's pipe-table syntax).
+
+    Parameters
+    ----------
+    frame : DataFrame
+        Any columns; strings are written as they are, ``|`` escaped.
+    digits : int
+        Significant digits of the numbers.
+    """
+    lines = ["| " + " | ".join(str(c) for c in frame.columns) + " |",
+             "| " + " | ".join("---" for _ in frame.columns) + " |"]
+    lines += ["| " + " | ".join(_cell(v, digits) for v in row) + " |"
+              for row in frame.itertuples(index=False)]
+    return "\n".join(lines) + "\n"
