@@ -4,9 +4,11 @@
 # own results folder, so the two runs share nothing but their inputs' code. The summary of
 # config/paper.yaml reads this run's PDEM densities (its summary.against):
 #   snakemake --cores 2 --configfile config/paper-german.yaml --until pdem
-# On the spatial model at 250 km/h some German samples run the wheel onto its flange root,
-# where the contact iteration fails and the sample is reported by name (docs/models.md,
-# "Flange impacts"): the reason config/paper.yaml runs the Chinese spectrum.
+# On the spatial model at 250 km/h 5 of its first 9 points run a wheel onto its flange (a
+# lateral oscillation at the kinematic wavelength, 28 m, grows past 6 mm, where the LMA's
+# hunting speed falls below 250 km/h) and climb it, at dt 2.5e-4 s too; each is reported by
+# name (docs/models.md, "Flange impacts"): the reason config/paper.yaml runs the Chinese
+# spectrum, and this run does not finish until that is resolved.
 extends: paper.yaml    # read first (relative to this folder): the file this one goes over
 study:
   name: paper-german

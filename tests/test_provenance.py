@@ -61,6 +61,10 @@ def test_a_stage_is_given_exactly_what_it_reads(config):
         wildcards = {"response": "span1_deflection", "batch": "0"}
         params = stages.stage_params(name, config, wildcards)
         assert stages.stage_params(name, params, wildcards) == params
+    for sweep in ("speed_sweep", "random_sweep_speed"):  # all of train but the speed it sets
+        train = stages.stage_params(sweep, config, {"speed": "300"})["train"]
+        assert set(train) == set(config["train"]) - {"speed_kmh"}
+        assert train == {k: v for k, v in config["train"].items() if k != "speed_kmh"}
     given = stages.with_runtime("simulate", stages.stage_params("simulate", config), config)
     assert given["dask"] == config["dask"]               # where it runs, not a param
     with pytest.raises(ValueError, match="response"):

@@ -15,7 +15,12 @@ import xarray as xr
 from ttbpdem.batch import SampleFailure
 from ttbpdem.stages.sampling import irregularities, point_set
 from ttbpdem.stages.sweep import random_sweep, random_sweep_speed
-from ttbpdem.sweep import coefficient_distribution, resonance_speeds, speed_sweep
+from ttbpdem.sweep import (
+    coefficient_distribution,
+    resonance_speeds,
+    speed_sweep,
+    static_peak_deflection,
+)
 
 from configs import planar_config
 
@@ -46,6 +51,11 @@ def test_crawling_speed_gives_the_static_deflection(config):
     assert float(ds["dynamic_coefficient"].sel(speed=300.0, span=1)) > 1.0
     for name in ("max_deflection", "static_deflection", "dynamic_coefficient"):
         assert {"units", "long_name"} <= set(ds[name].attrs)
+    # the static reference does not depend on the config's own speed (the sweep is not
+    # given it): a static solve, the same crawl at any speed
+    other = {**config, "train": {**config["train"], "speed_kmh": 120.0}}
+    np.testing.assert_allclose(static_peak_deflection(other), ds["static_deflection"],
+                               rtol=1e-12)
 
 
 def test_resonance_speeds_follow_f1_d_over_i(config):
@@ -149,3 +159,6 @@ def test_the_random_sweep_rules_on_a_tiny_config(tmp_path):
     assert rerun("random_sweep: {quantile: 0.95}") == ["random_sweep"]
     assert rerun("speed_sweep: {speeds_kmh: [150, 250, 300]}") == [
         "random_sweep", "random_sweep_speed", "speed_sweep"]
+    # the train's own speed is what the sweeps replace: it re-runs neither (the main
+    # run's simulations, which read it, are not the sweep's inputs)
+    assert rerun("train: {speed_kmh: 300}") == []

@@ -79,7 +79,8 @@ def speed_sweep(config: Mapping[str, Any], speeds_kmh: np.ndarray, threads: int 
     Parameters
     ----------
     config : mapping
-        Validated configuration (the train's speed in it is replaced by each speed).
+        Validated configuration (the train's speed in it, if any, is replaced by each
+        speed: the sweep's rules are not given it, so a new speed re-runs nothing).
     speeds_kmh : ndarray, shape (n_speeds,)
         Train speeds, km/h (positive).
     threads : int
@@ -102,7 +103,7 @@ def speed_sweep(config: Mapping[str, Any], speeds_kmh: np.ndarray, threads: int 
     peaks = np.stack(map_samples(peak_deflection, dict(config),
                                  [(v, contact_table) for v in speeds],
                                  threads, scheduler_address, desc="speeds"))
-    static = static_peak_deflection(config, contact_table=contact_table)
+    static = static_peak_deflection(_with_speed(config, speeds[0]), contact_table=contact_table)
     span = np.arange(1, peaks.shape[1] + 1)
     ds = xr.Dataset(
         {

@@ -32,6 +32,8 @@ _AXLES = ("train.composition", "train.vehicle_types.*.L", "train.vehicle_types.*
 _LAYOUT = (*_AXLES, "bridge.n_spans", "bridge.span_length", "simulation.start_before_bridge",
            "simulation.exit_margin", "track.margin")
 _SIMULATION = ("train", "track", "bridge", "simulation", "contact")
+#: What a sweep over speed reads: the simulation's sections but the speed it replaces.
+_SWEEP = ("train.composition", "train.vehicle_types", *_SIMULATION[1:])
 _WHERE = tuple(f"responses.{{response}}.{key}"
                for key in ("variable", "span", "vehicle", "wheelset", "side"))
 _SELECTION = (*_WHERE, "responses.{response}.peak")
@@ -52,8 +54,8 @@ READS: dict[str, tuple[str, ...]] = {
     "mcm_irregularities": ("irregularity", *_LAYOUT),
     "simulate": (*_SIMULATION, "dask.batch_size"),
     "deterministic": (*_SIMULATION, "deterministic"),
-    "speed_sweep": (*_SIMULATION, "speed_sweep"),
-    "random_sweep_speed": _SIMULATION,
+    "speed_sweep": (*_SWEEP, "speed_sweep"),
+    "random_sweep_speed": _SWEEP,
     "random_sweep": ("random_sweep.quantile", "pdem.extreme_cells", "pdem.grid_margin",
                      "pdem.limiter", "pdem.cfl"),
     "pdem": (*_SELECTION, "pdem", "points.n_points"),
