@@ -13,7 +13,7 @@ export OPENBLAS_NUM_THREADS = 1
 export MKL_NUM_THREADS = 1
 export NUMBA_NUM_THREADS = 1
 
-.PHONY: run test smoke lint report bench paper speed-sweep studies-tables lock clean
+.PHONY: run test smoke lint report bench paper paper-planar speed-sweep studies-tables lock clean
 
 # The exact versions of requirements.lock, then the package itself without resolving again.
 $(VENV)/.installed: pyproject.toml $(LOCK)
@@ -44,6 +44,11 @@ paper: $(VENV)/.installed  ## the paper's study: the German spectrum's densities
 	$(BIN)/snakemake --cores $(CORES) --configfile config/paper-german.yaml --until pdem
 	$(BIN)/snakemake --cores $(CORES) --configfile config/paper.yaml
 	$(BIN)/snakemake --cores 1 --configfile config/paper.yaml --report results/paper/report.html
+
+paper-planar: $(VENV)/.installed  ## the paper's case on the planar model: the Chinese spectrum's densities, then config/paper-planar.yaml (German) with its summary and report (hours on 2 cores: in parts)
+	$(BIN)/snakemake --cores $(CORES) --configfile config/paper-planar-chinese.yaml --until pdem
+	$(BIN)/snakemake --cores $(CORES) --configfile config/paper-planar.yaml
+	$(BIN)/snakemake --cores 1 --configfile config/paper-planar.yaml --report results/paper-planar/report.html
 
 speed-sweep: $(VENV)/.installed  ## Fig. 19 by PDEM: the dynamic coefficient on the random track against speed (config/speed-sweep.yaml, 54 min on 2 cores)
 	$(BIN)/snakemake --cores $(CORES) --configfile config/speed-sweep.yaml -- random_sweep

@@ -27,3 +27,5 @@ speed_sweep:
 random_sweep:
   enabled: true
   quantile: 0.99
+summary:
+  enabled: false                # config/paper-planar.yaml's summary is that run's

@@ -210,12 +210,14 @@ def test_null_clears_inherited_keys_after_snakemakes_merge_as_after_load_config(
 
 SHIPPED = sorted([*(ROOT / "config").glob("*.yaml"), *(ROOT / "config/examples").glob("*.yaml")])
 #: each study file's base files, by name (config/planar.yaml and config/config.yaml)
-PLANAR_STUDIES = {"ci.yaml", "paper-planar.yaml", "planar-mcm-reference.yaml",
+PLANAR_STUDIES = {"ci.yaml", "paper-planar.yaml", "paper-planar-chinese.yaml",
+                  "planar-mcm-reference.yaml",
                   "speed-sweep.yaml", "ave-s103-50m-girder.yaml", "manchester-benchmark.yaml",
                   "yu-mao-2017.yaml"}
 #: the study files that go over another study, with its base (relative to config/)
 STUDY_BASES = {"manchester-benchmark.yaml": ["examples/ave-s103-50m-girder.yaml"],
                "paper-german.yaml": ["paper.yaml"],
+               "paper-planar-chinese.yaml": ["paper-planar.yaml"],
                "speed-sweep.yaml": ["paper-planar.yaml"]}
 
 
