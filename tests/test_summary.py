@@ -173,9 +173,12 @@ def test_paper_time_maps_the_bridge_entry():
 
 
 @pytest.mark.slow
-def test_the_paper_studys_summary_reads_the_german_run():
-    # config/paper.yaml's summary takes config/paper-german.yaml's densities as inputs:
-    # a dry run without them names the first one missing
+@pytest.mark.parametrize(("study", "against"), [("paper.yaml", "paper-german"),
+                                                 ("paper-planar.yaml", "paper-planar-chinese")])
+def test_the_paper_studys_summary_reads_the_other_spectrums_run(study, against):
+    # config/paper.yaml's summary takes config/paper-german.yaml's densities as inputs,
+    # config/paper-planar.yaml's those of config/paper-planar-chinese.yaml: a dry run
+    # without them names the first one missing
     import subprocess
     import sys
     from pathlib import Path
@@ -183,10 +186,10 @@ def test_the_paper_studys_summary_reads_the_german_run():
     root = Path(__file__).resolve().parents[1]
     res = subprocess.run([sys.executable, "-m", "snakemake", "-n", "--cores", "1",
                           "--directory", str(root), "--configfile",
-                          str(root / "config/paper.yaml"), "--", "summary"],
+                          str(root / "config" / study), "--", "summary"],
                          cwd=root, capture_output=True, text=True)
     assert res.returncode != 0
-    assert "results/paper-german/pdem/carbody3_displacement.nc" in res.stdout + res.stderr
+    assert f"results/{against}/pdem/carbody3_displacement.nc" in res.stdout + res.stderr
 
 
 def test_markdown_table_numbers_blanks_and_pipes():
