@@ -58,6 +58,25 @@ def test_crawling_speed_gives_the_static_deflection(config):
                                rtol=1e-12)
 
 
+def test_a_failed_speed_is_named(config, monkeypatch):
+    """A speed whose run fails (e.g. a spatial train above its hunting speed climbing a
+    flange) stops the sweep with every failed speed named, never a NaN in the curve."""
+    import ttbpdem.sweep as sweep
+
+    real = sweep.attempt_sample
+
+    def attempt(model, x, rails):
+        if model.speed > 250.0 / 3.6:
+            return "SimulationDiverged: vehicle 1 wheelset 3 (right wheel) on its flange"
+        return real(model, x, rails)
+
+    monkeypatch.setattr(sweep, "attempt_sample", attempt)
+    with pytest.raises(SampleFailure, match=r"2 of 3 speeds of the sweep failed .*\n"
+                                            r"  speed 300 km/h: SimulationDiverged: vehicle 1 "
+                                            r"wheelset 3 .*\n  speed 350 km/h: "):
+        speed_sweep(config, np.array([200.0, 300.0, 350.0]))
+
+
 def test_resonance_speeds_follow_f1_d_over_i(config):
     v = resonance_speeds(config)
     f1 = 4.95  # Hz, the paper's girder (Fig. 19); d = 24.775 m

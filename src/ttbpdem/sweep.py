@@ -25,7 +25,7 @@ import numpy as np
 import xarray as xr
 
 from . import layout
-from .batch import attempt_sample, check_samples, map_samples, sample_args
+from .batch import SampleFailure, attempt_sample, check_samples, map_samples, sample_args
 from .bridge import simply_supported_frequency
 from .models import RunModel, build, get
 from .pdem import Limiter, density_moments, density_quantiles, extreme_density, extreme_grid
@@ -38,12 +38,13 @@ def _with_speed(config: Mapping[str, Any], speed_kmh: float) -> dict[str, Any]:
 
 
 def peak_deflection(config: Mapping[str, Any], speed_kmh: float,
-                    contact_table: xr.Dataset | None = None) -> np.ndarray:
+                    contact_table: xr.Dataset | None = None) -> np.ndarray | str:
     """Largest mid-span deflection of every span (m) on a smooth track at ``speed_kmh``
-    (``contact_table`` for a model that uses one, :func:`ttbpdem.models.build`)."""
-    kind = get(config["simulation"]["model"])
-    result = kind.simulate(build(_with_speed(config, speed_kmh), contact_table), None, None)
-    return result["bridge_midspan_deflection"].max(axis=0)
+    (``contact_table`` for a model that uses one, :func:`ttbpdem.models.build`); a failed
+    run comes back as its message (:func:`ttbpdem.batch.attempt_sample`), e.g. a spatial
+    train above its hunting speed climbing a flange."""
+    out = attempt_sample(build(_with_speed(config, speed_kmh), contact_table), None, None)
+    return out if isinstance(out, str) else out["bridge_midspan_deflection"].max(axis=0)
 
 
 def static_peak_deflection(config: Mapping[str, Any], step: float = 0.25,
@@ -96,13 +97,24 @@ def speed_sweep(config: Mapping[str, Any], speeds_kmh: np.ndarray, threads: int 
         ``max_deflection(speed, span)`` m, ``static_deflection(span)`` m and
         ``dynamic_coefficient(speed, span)``; attribute ``resonance_speeds_kmh`` lists
         ``f1 d / i`` for i = 1..4 with the first girder frequency of the config.
+
+    Raises
+    ------
+    ttbpdem.batch.SampleFailure
+        If the run at any speed failed, naming each speed and why (on the spatial model
+        above the train's hunting speed a wheel climbs its flange even on a smooth track).
     """
     speeds = np.asarray(speeds_kmh, dtype=float)
     if speeds.ndim != 1 or speeds.size < 1 or np.any(speeds <= 0):
         raise ValueError("speeds_kmh must be a non-empty list of positive speeds (km/h)")
-    peaks = np.stack(map_samples(peak_deflection, dict(config),
-                                 [(v, contact_table) for v in speeds],
-                                 threads, scheduler_address, desc="speeds"))
+    out = map_samples(peak_deflection, dict(config), [(v, contact_table) for v in speeds],
+                      threads, scheduler_address, desc="speeds")
+    failed = {f"{v:g} km/h": r for v, r in zip(speeds, out, strict=True) if isinstance(r, str)}
+    if failed:
+        lines = "\n".join(f"  speed {v}: {msg}" for v, msg in failed.items())
+        raise SampleFailure(f"{len(failed)} of {speeds.size} speeds of the sweep failed "
+                            f"(speed_sweep.speeds_kmh):\n{lines}")
+    peaks = np.stack(out)
     static = static_peak_deflection(_with_speed(config, speeds[0]), contact_table=contact_table)
     span = np.arange(1, peaks.shape[1] + 1)
     ds = xr.Dataset(
