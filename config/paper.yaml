@@ -29,9 +29,12 @@ simulation:
   start_before_bridge: 100.0
 dask:
   batch_size: 200
-speed_sweep:                    # smooth track, dynamic coefficient against speed (Fig. 19)
+speed_sweep:                    # smooth track, dynamic coefficient against speed (Fig. 19), to 500 km/h:
   speeds_kmh: [100, 125, 150, 175, 200, 225, 250, 275, 300, 325, 350, 375, 400,
-               425, 450, 475, 500, 525, 550, 575, 600]
+               425, 450, 475, 500]  # at 550 and 600 km/h the leading vehicle hunts and a wheel
+                                    # climbs its flange on the smooth track (measured: wheelset 3,
+                                    # 21-30 degrees, at 2.0-2.4 s); config/speed-sweep.yaml runs
+                                    # Fig. 19 to 600 km/h on the planar model
 summary:                        # results/paper/summary.csv: the paper's numbers beside ours
   enabled: true
   vehicle_displacement: carbody3_displacement     # the paper's Fig. 12: car body 3
