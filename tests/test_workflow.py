@@ -173,7 +173,8 @@ def test_changing_the_limits_reruns_just_the_reliability(recorded):
 
 
 def test_changing_the_train_speed_leaves_the_points_alone(recorded):
-    assert recorded(config={"train": {"speed_kmh": 300.0}}) == SIMULATIONS
+    # and the smooth speed sweep, which runs at its own speeds (it is not given the train's)
+    assert recorded(config={"train": {"speed_kmh": 300.0}}) == SIMULATIONS - {"speed_sweep"}
 
 
 def test_null_clears_inherited_limits_in_a_snakemake_run(recorded):
