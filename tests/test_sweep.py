@@ -71,7 +71,8 @@ def test_a_failed_speed_is_named(config, monkeypatch):
         return real(model, x, rails)
 
     monkeypatch.setattr(sweep, "attempt_sample", attempt)
-    with pytest.raises(SampleFailure, match=r"2 of 3 speeds of the sweep failed .*\n"
+    with pytest.raises(SampleFailure, match=r"2 of 3 speeds of the sweep "
+                                            r"\(speed_sweep\.speeds_kmh\) failed:\n"
                                             r"  speed 300 km/h: SimulationDiverged: vehicle 1 "
                                             r"wheelset 3 .*\n  speed 350 km/h: "):
         speed_sweep(config, np.array([200.0, 300.0, 350.0]))

@@ -221,13 +221,26 @@ def sample_args(config: Mapping[str, Any], irregularities: xr.Dataset
                    for i in range(point.size)]
 
 
-def check_samples(point: np.ndarray, out: Sequence[Any]) -> None:
-    """Raise :class:`SampleFailure` naming every point whose result is a failure message
-    (:func:`attempt_sample`'s string)."""
-    failed = {int(p): r for p, r in zip(point, out, strict=True) if isinstance(r, str)}
+def check_samples(keys: Sequence[Any], out: Sequence[Any], name: str = "point {}",
+                  what: str = "samples") -> None:
+    """Raise :class:`SampleFailure` naming every run whose result is a failure message
+    (:func:`attempt_sample`'s string).
+
+    Parameters
+    ----------
+    keys : sequence
+        What each run is (a point index, a speed), in the order of ``out``.
+    out : sequence
+        The runs' results.
+    name : str
+        Format of a run's name from its key (``"point {}"``, ``"speed {:g} km/h"``).
+    what : str
+        What the runs are, in the message's count (``"2 of 400 samples failed"``).
+    """
+    failed = {name.format(k): r for k, r in zip(keys, out, strict=True) if isinstance(r, str)}
     if failed:
-        lines = "\n".join(f"  point {p}: {msg}" for p, msg in failed.items())
-        raise SampleFailure(f"{len(failed)} of {point.size} samples failed:\n{lines}")
+        lines = "\n".join(f"  {k}: {msg}" for k, msg in failed.items())
+        raise SampleFailure(f"{len(failed)} of {len(out)} {what} failed:\n{lines}")
 
 
 def simulate_batch(config: Mapping[str, Any], irregularities: xr.Dataset, threads: int = 1,

@@ -25,7 +25,7 @@ import numpy as np
 import xarray as xr
 
 from . import layout
-from .batch import SampleFailure, attempt_sample, check_samples, map_samples, sample_args
+from .batch import attempt_sample, check_samples, map_samples, sample_args
 from .bridge import simply_supported_frequency
 from .models import RunModel, build, get
 from .pdem import Limiter, density_moments, density_quantiles, extreme_density, extreme_grid
@@ -43,8 +43,7 @@ def peak_deflection(config: Mapping[str, Any], speed_kmh: float,
     (``contact_table`` for a model that uses one, :func:`ttbpdem.models.build`); a failed
     run comes back as its message (:func:`ttbpdem.batch.attempt_sample`), e.g. a spatial
     train above its hunting speed climbing a flange."""
-    out = attempt_sample(build(_with_speed(config, speed_kmh), contact_table), None, None)
-    return out if isinstance(out, str) else out["bridge_midspan_deflection"].max(axis=0)
+    return _sample_peaks(build(_with_speed(config, speed_kmh), contact_table), None, None)
 
 
 def static_peak_deflection(config: Mapping[str, Any], step: float = 0.25,
@@ -101,7 +100,8 @@ def speed_sweep(config: Mapping[str, Any], speeds_kmh: np.ndarray, threads: int 
     Raises
     ------
     ttbpdem.batch.SampleFailure
-        If the run at any speed failed, naming each speed and why (on the spatial model
+        If the run at any speed failed, naming each speed and why
+        (:func:`ttbpdem.batch.check_samples`) (on the spatial model
         above the train's hunting speed a wheel climbs its flange even on a smooth track).
     """
     speeds = np.asarray(speeds_kmh, dtype=float)
@@ -109,11 +109,8 @@ def speed_sweep(config: Mapping[str, Any], speeds_kmh: np.ndarray, threads: int 
         raise ValueError("speeds_kmh must be a non-empty list of positive speeds (km/h)")
     out = map_samples(peak_deflection, dict(config), [(v, contact_table) for v in speeds],
                       threads, scheduler_address, desc="speeds")
-    failed = {f"{v:g} km/h": r for v, r in zip(speeds, out, strict=True) if isinstance(r, str)}
-    if failed:
-        lines = "\n".join(f"  speed {v}: {msg}" for v, msg in failed.items())
-        raise SampleFailure(f"{len(failed)} of {speeds.size} speeds of the sweep failed "
-                            f"(speed_sweep.speeds_kmh):\n{lines}")
+    check_samples(speeds, out, name="speed {:g} km/h",
+                  what="speeds of the sweep (speed_sweep.speeds_kmh)")
     peaks = np.stack(out)
     static = static_peak_deflection(_with_speed(config, speeds[0]), contact_table=contact_table)
     span = np.arange(1, peaks.shape[1] + 1)
