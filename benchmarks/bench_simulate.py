@@ -5,9 +5,13 @@ representative points and irregularity samples of the ``points`` and ``irregular
 stages, then:
 
 * the model's ``simulate`` (:mod:`ttbpdem.models`) on ``--samples`` of them on one core (after one
-  warm-up call that loads or compiles the numba kernels): seconds per sample;
-* :func:`ttbpdem.batch.map_samples` with :func:`ttbpdem.batch.run_sample` on
-  ``--workers`` single-threaded processes, ``--samples`` per worker: once with
+  warm-up call that loads or compiles the numba kernels): seconds per sample, one at a
+  time; and where the model runs samples together (its ``group_size``, the planar
+  model's lanes), its ``simulate_samples`` on groups of them, as a batch runs them:
+  seconds per sample of a group;
+* :func:`ttbpdem.batch.map_samples` with :func:`ttbpdem.batch.attempt_samples` on the
+  groups (:func:`ttbpdem.batch.sample_groups`), on ``--workers`` single-threaded
+  processes, ``--samples`` per worker: once with
   ``threads=W`` (a fresh Dask ``LocalCluster``, as :func:`ttbpdem.batch.simulate_batch`
   runs a batch: start-up included), and once on an already running cluster of the same
   kind, after a warm-up round on it (start-up excluded).
@@ -83,11 +87,25 @@ def main() -> None:
         start = time.perf_counter()
         simulate(model, *a)
         times.append(time.perf_counter() - start)
-    print(f"1 core: {sum(times) / len(times):.3f} s per sample (mean of {len(times)}, "
-          f"min {min(times):.3f} s)")
+    print(f"1 core, one sample at a time: {sum(times) / len(times):.3f} s per sample (mean "
+          f"of {len(times)}, min {min(times):.3f} s)")
+    size = module.group_size
+    if size > 1:
+        times = []
+        for x, rails in batch.sample_groups(samples[1:args.samples + 1], size):
+            start = time.perf_counter()
+            module.simulate_samples(model, x, rails)
+            times.append((time.perf_counter() - start) / len(rails))
+        print(f"1 core, {size} samples together (a batch's groups): "
+              f"{sum(times) / len(times):.3f} s per sample (mean of {len(times)} groups, "
+              f"min {min(times):.3f} s)")
+
+    def run(n: int, **kwargs) -> None:
+        batch.map_samples(batch.attempt_samples, model,
+                          batch.sample_groups(samples[:n], size), args.workers, **kwargs)
 
     start = time.perf_counter()
-    batch.map_samples(batch.run_sample, model, samples[:n_dask], threads=args.workers)
+    run(n_dask)
     cold = time.perf_counter() - start
     print(f"{args.workers} workers, map_samples(threads={args.workers}): "
           f"{n_dask / cold:.2f} samples per second incl. cluster start-up "
@@ -98,14 +116,13 @@ def main() -> None:
     with LocalCluster(n_workers=args.workers, threads_per_worker=1, processes=True,
                       dashboard_address=None, silence_logs=logging.ERROR) as cluster:
         address = cluster.scheduler_address
-        batch.map_samples(batch.run_sample, model, samples[:args.workers], args.workers,
-                          scheduler_address=address)          # workers load the kernels
+        run(args.workers * size, scheduler_address=address)   # workers load the kernels
         start = time.perf_counter()
-        batch.map_samples(batch.run_sample, model, samples[:n_dask], args.workers,
-                          scheduler_address=address)
+        run(n_dask, scheduler_address=address)
         warm = time.perf_counter() - start
     print(f"{args.workers} workers, running cluster: {n_dask / warm:.2f} samples per second "
           f"without start-up (wall {warm:.1f} s for {n_dask} samples)")
+
 
 if __name__ == "__main__":
     main()

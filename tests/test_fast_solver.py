@@ -59,7 +59,13 @@ def rough_rails(seed: int, lateral: bool) -> tuple[np.ndarray, dict]:
 
 
 def runs(module, model, n_samples: int, lateral: bool) -> list[dict]:
-    return [module.simulate(model, *rough_rails(seed, lateral)) for seed in range(n_samples)]
+    """The model's runs of ``n_samples`` rough tracks, together where the model runs
+    samples together (the planar model's lanes)."""
+    tracks = [rough_rails(seed, lateral) for seed in range(n_samples)]
+    out = module.MODEL.simulate_samples(model, tracks[0][0], [rails for _, rails in tracks])
+    failed = [r for r in out if isinstance(r, Exception)]
+    assert not failed, failed
+    return out
 
 
 def deviation(exact: list[dict], fast: list[dict], name: str) -> float:

@@ -63,14 +63,14 @@ def test_a_failed_speed_is_named(config, monkeypatch):
     flange) stops the sweep with every failed speed named, never a NaN in the curve."""
     import ttbpdem.sweep as sweep
 
-    real = sweep.attempt_sample
+    real = sweep.attempt_samples
 
     def attempt(model, x, rails):
         if model.speed > 250.0 / 3.6:
-            return "SimulationDiverged: vehicle 1 wheelset 3 (right wheel) on its flange"
+            return ["SimulationDiverged: vehicle 1 wheelset 3 (right wheel) on its flange"]
         return real(model, x, rails)
 
-    monkeypatch.setattr(sweep, "attempt_sample", attempt)
+    monkeypatch.setattr(sweep, "attempt_samples", attempt)
     with pytest.raises(SampleFailure, match=r"2 of 3 speeds of the sweep "
                                             r"\(speed_sweep\.speeds_kmh\) failed:\n"
                                             r"  speed 300 km/h: SimulationDiverged: vehicle 1 "

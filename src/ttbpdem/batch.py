@@ -1,6 +1,7 @@
 """Run a batch of deterministic simulations, one per sample, spread over Dask workers.
 
-A batch is one Snakemake job. Inside it, the samples go to a Dask ``LocalCluster``
+A batch is one Snakemake job. Inside it, the samples go, in groups of the model's
+``group_size`` (the planar model runs four in one time loop), to a Dask ``LocalCluster``
 of single-threaded worker processes (or to an existing scheduler whose address
 the config gives); ``threads == 1`` runs them serially in-process. Results are
 gathered and written by the main process only, and do not depend on the batch
@@ -57,6 +58,18 @@ def attempt_sample(model: Any, x: np.ndarray, rails: Mapping[str, np.ndarray] | 
         return run_sample(model, x, rails)
     except Exception as err:  # noqa: BLE001 - every failure is reported by sample name
         return f"{type(err).__name__}: {err}"
+
+
+def attempt_samples(model: Any, x: np.ndarray,
+                    rails: Sequence[Mapping[str, np.ndarray] | None]) -> list[Any]:
+    """Run samples on one grid ``x`` together (the model's ``simulate_samples``, which
+    runs :attr:`~ttbpdem.models.TrainTrackModel.group_size` at once); each result dict,
+    or a failure's message as :func:`attempt_sample` gives it."""
+    try:
+        out = get(model.model_name).simulate_samples(model, x, rails)
+    except Exception as err:  # noqa: BLE001 - every failure is reported by sample name
+        return [f"{type(err).__name__}: {err}"] * len(rails)
+    return [f"{type(r).__name__}: {r}" if isinstance(r, Exception) else r for r in out]
 
 
 def map_samples(func: Callable[..., Any], model: Any, args: Sequence[tuple[Any, ...]],
@@ -221,6 +234,17 @@ def sample_args(config: Mapping[str, Any], irregularities: xr.Dataset
                    for i in range(point.size)]
 
 
+def sample_groups(args: Sequence[tuple[np.ndarray, Any]], size: int
+                  ) -> list[tuple[np.ndarray, list[Any]]]:
+    """:func:`sample_args`' per-sample ``(x, rails)`` in groups of ``size`` (the last one
+    shorter), each ``(x, [rails, ...])``: the arguments of :func:`attempt_samples`. The
+    samples of a batch share one grid ``x``."""
+    if any(a[0] is not args[0][0] and not np.array_equal(a[0], args[0][0]) for a in args):
+        raise ValueError("the samples of a group must share one grid x")
+    return [(args[g][0], [rails for _, rails in args[g:g + size]])
+            for g in range(0, len(args), size)]
+
+
 def check_samples(keys: Sequence[Any], out: Sequence[Any], name: str = "point {}",
                   what: str = "samples") -> None:
     """Raise :class:`SampleFailure` naming every run whose result is a failure message
@@ -259,9 +283,12 @@ def simulate_batch(config: Mapping[str, Any], irregularities: xr.Dataset, thread
     """
     model = build(config, contact_table)
     point, args = sample_args(config, irregularities)
-    out = map_samples(attempt_sample, model, args, threads,
-                      config["dask"]["scheduler_address"], desc=f"points {point[0]}-{point[-1]}",
-                      dashboard=config["dask"]["dashboard"])
+    groups = sample_groups(args, get(config["simulation"]["model"]).group_size)
+    out = [result for group in map_samples(attempt_samples, model, groups, threads,
+                                           config["dask"]["scheduler_address"],
+                                           desc=f"points {point[0]}-{point[-1]}",
+                                           dashboard=config["dask"]["dashboard"])
+           for result in group]
     check_samples(point, out)
     return samples_dataset(out, point, config["simulation"]["model"])
 

@@ -23,10 +23,17 @@ import scipy.sparse as sp
 
 from .jit import kernel
 
-__all__ = ["Assembler", "backward_solve", "backward_solve_reassociated", "csr",
-           "element_compliance", "envelope_factor", "envelope_solve", "forward_solve",
-           "hold_at_rest", "kernel", "newmark_advance", "newmark_forward_solve",
-           "newmark_operands", "newmark_rhs", "union_csr"]
+__all__ = ["Assembler", "LANES", "backward_solve", "backward_solve_lanes",
+           "backward_solve_reassociated", "csr", "element_compliance", "envelope_factor",
+           "envelope_solve", "forward_solve", "forward_solve_lanes", "hold_at_rest", "kernel",
+           "newmark_advance", "newmark_forward_solve", "newmark_forward_solve_lanes",
+           "newmark_operands", "newmark_rhs", "newmark_rhs_lanes", "union_csr"]
+
+#: Samples solved together by the ``*_lanes`` kernels (written out for four): their
+#: vectors are the columns of an ``(n, LANES)`` C-ordered array, so each entry of the
+#: factor, loaded once, is applied to every lane, and the lanes' independent chains of
+#: unknowns fill the time the single substitution waits on its own.
+LANES = 4
 
 
 @numba.njit(cache=True)
@@ -203,6 +210,109 @@ def newmark_forward_solve(indptr: np.ndarray, indices: np.ndarray, m_val: np.nda
         for k in range(row.size):
             s -= row[k] * known[k]
         b[i] = s * inv_diag[i]
+
+
+# Lane kernels: the same rows as the kernels above, for the four columns of ``b``
+# (n, LANES) at once, written out lane by lane (a loop over the lanes kept its sums in
+# memory: the right-hand side took twice as long). Each lane's operations are those of
+# the single kernel in the same order (forward, back and right-hand side: the same bits,
+# lane by lane), so a sample's result does not depend on the samples beside it. They
+# index the flat array: a view of a row made per entry is a reference numba counts (an
+# atomic increment and decrement), which costs more than the arithmetic.
+
+
+@kernel
+def forward_solve_lanes(first: np.ndarray, lo_ptr: np.ndarray, lo_val: np.ndarray,
+                        inv_diag: np.ndarray, b: np.ndarray, start: int, end: int) -> None:
+    """:func:`forward_solve` of each column of ``b`` (n, :data:`LANES`, C order) in
+    place."""
+    x = b.reshape(-1)
+    for i in range(start, end):
+        row, known = lo_val[lo_ptr[i]:lo_ptr[i + 1]], x[4 * first[i]:4 * i]
+        s0, s1, s2, s3 = x[4 * i], x[4 * i + 1], x[4 * i + 2], x[4 * i + 3]
+        for k in range(row.size):
+            v = row[k]
+            s0 -= v * known[4 * k]
+            s1 -= v * known[4 * k + 1]
+            s2 -= v * known[4 * k + 2]
+            s3 -= v * known[4 * k + 3]
+        d = inv_diag[i]
+        x[4 * i], x[4 * i + 1], x[4 * i + 2], x[4 * i + 3] = s0 * d, s1 * d, s2 * d, s3 * d
+
+
+@kernel
+def backward_solve_lanes(up_ptr: np.ndarray, up_val: np.ndarray, inv_diag: np.ndarray,
+                         b: np.ndarray, stop: int, end: int) -> None:
+    """:func:`backward_solve` of each column of ``b`` (n, :data:`LANES`, C order) in
+    place."""
+    x = b.reshape(-1)
+    for i in range(end - 1, stop - 1, -1):
+        row = up_val[up_ptr[i]:up_ptr[i + 1]]
+        known = x[4 * (i + 1):4 * (i + 1 + row.size)]
+        s0, s1, s2, s3 = x[4 * i], x[4 * i + 1], x[4 * i + 2], x[4 * i + 3]
+        for k in range(row.size - 1, -1, -1):
+            v = row[k]
+            s0 -= v * known[4 * k]
+            s1 -= v * known[4 * k + 1]
+            s2 -= v * known[4 * k + 2]
+            s3 -= v * known[4 * k + 3]
+        d = inv_diag[i]
+        x[4 * i], x[4 * i + 1], x[4 * i + 2], x[4 * i + 3] = s0 * d, s1 * d, s2 * d, s3 * d
+
+
+@kernel
+def newmark_rhs_lanes(indptr: np.ndarray, indices: np.ndarray, m_val: np.ndarray,
+                      c_val: np.ndarray, vm: np.ndarray, vc: np.ndarray, out: np.ndarray,
+                      start: int, end: int) -> None:
+    """:func:`newmark_rhs` of each column of ``vm``, ``vc`` into ``out`` (n,
+    :data:`LANES` each, C order)."""
+    xm, xc, y = vm.reshape(-1), vc.reshape(-1), out.reshape(-1)
+    for i in range(start, end):
+        lo, hi = indptr[i], indptr[i + 1]
+        cols, m_row, c_row = indices[lo:hi], m_val[lo:hi], c_val[lo:hi]
+        m0 = m1 = m2 = m3 = 0.0
+        c0 = c1 = c2 = c3 = 0.0
+        for p in range(cols.size):
+            m, cv, j = m_row[p], c_row[p], 4 * cols[p]
+            m0 += m * xm[j]
+            m1 += m * xm[j + 1]
+            m2 += m * xm[j + 2]
+            m3 += m * xm[j + 3]
+            c0 += cv * xc[j]
+            c1 += cv * xc[j + 1]
+            c2 += cv * xc[j + 2]
+            c3 += cv * xc[j + 3]
+        y[4 * i], y[4 * i + 1], y[4 * i + 2], y[4 * i + 3] = m0 + c0, m1 + c1, m2 + c2, m3 + c3
+
+
+@numba.njit(cache=True, error_model="numpy", fastmath={"reassoc", "contract"})
+def newmark_forward_solve_lanes(indptr: np.ndarray, indices: np.ndarray, m_val: np.ndarray,
+                                c_val: np.ndarray, vm: np.ndarray, vc: np.ndarray,
+                                first: np.ndarray, lo_ptr: np.ndarray, lo_val: np.ndarray,
+                                inv_diag: np.ndarray, b: np.ndarray, start: int,
+                                end: int) -> None:
+    """:func:`newmark_forward_solve` of each column of ``vm``, ``vc``, ``b`` (n,
+    :data:`LANES` each, C order), reassociated as it is."""
+    xm, xc, x = vm.reshape(-1), vc.reshape(-1), b.reshape(-1)
+    for i in range(start, end):
+        lo, hi = indptr[i], indptr[i + 1]
+        cols, m_row, c_row = indices[lo:hi], m_val[lo:hi], c_val[lo:hi]
+        s0, s1, s2, s3 = x[4 * i], x[4 * i + 1], x[4 * i + 2], x[4 * i + 3]
+        for p in range(cols.size):
+            m, cv, j = m_row[p], c_row[p], 4 * cols[p]
+            s0 += m * xm[j] + cv * xc[j]
+            s1 += m * xm[j + 1] + cv * xc[j + 1]
+            s2 += m * xm[j + 2] + cv * xc[j + 2]
+            s3 += m * xm[j + 3] + cv * xc[j + 3]
+        row, known = lo_val[lo_ptr[i]:lo_ptr[i + 1]], x[4 * first[i]:4 * i]
+        for k in range(row.size):
+            v = row[k]
+            s0 -= v * known[4 * k]
+            s1 -= v * known[4 * k + 1]
+            s2 -= v * known[4 * k + 2]
+            s3 -= v * known[4 * k + 3]
+        d = inv_diag[i]
+        x[4 * i], x[4 * i + 1], x[4 * i + 2], x[4 * i + 3] = s0 * d, s1 * d, s2 * d, s3 * d
 
 
 @numba.njit(cache=True)

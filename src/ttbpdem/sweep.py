@@ -18,14 +18,14 @@ are drawn against speed.
 from __future__ import annotations
 
 import copy
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 import numpy as np
 import xarray as xr
 
 from . import layout
-from .batch import attempt_sample, check_samples, map_samples, sample_args
+from .batch import attempt_samples, check_samples, map_samples, sample_args, sample_groups
 from .bridge import simply_supported_frequency
 from .models import RunModel, build, get
 from .pdem import Limiter, density_moments, density_quantiles, extreme_density, extreme_grid
@@ -43,7 +43,7 @@ def peak_deflection(config: Mapping[str, Any], speed_kmh: float,
     (``contact_table`` for a model that uses one, :func:`ttbpdem.models.build`); a failed
     run comes back as its message (:func:`ttbpdem.batch.attempt_sample`), e.g. a spatial
     train above its hunting speed climbing a flange."""
-    return _sample_peaks(build(_with_speed(config, speed_kmh), contact_table), None, None)
+    return _group_peaks(build(_with_speed(config, speed_kmh), contact_table), None, [None])[0]
 
 
 def static_peak_deflection(config: Mapping[str, Any], step: float = 0.25,
@@ -141,12 +141,13 @@ def resonance_speeds(config: Mapping[str, Any], orders: int = 4) -> np.ndarray:
     return 3.6 * f1 * d / np.arange(1, orders + 1)
 
 
-def _sample_peaks(model: RunModel, x: np.ndarray, rails: Mapping[str, np.ndarray]
-                  ) -> np.ndarray | str:
-    """Largest mid-span deflection of every span (m) of one sample (what a Dask worker
-    runs); a failure comes back as its message (:func:`ttbpdem.batch.attempt_sample`)."""
-    out = attempt_sample(model, x, rails)
-    return out if isinstance(out, str) else out["bridge_midspan_deflection"].max(axis=0)
+def _group_peaks(model: RunModel, x: np.ndarray | None,
+                 rails: Sequence[Mapping[str, np.ndarray] | None]) -> list[np.ndarray | str]:
+    """Largest mid-span deflection of every span (m) of each sample of a group run
+    together (what a Dask worker runs, :func:`ttbpdem.batch.attempt_samples`); a failure
+    comes back as its message."""
+    return [out if isinstance(out, str) else out["bridge_midspan_deflection"].max(axis=0)
+            for out in attempt_samples(model, x, rails)]
 
 
 def random_peak_deflection(config: Mapping[str, Any], speed_kmh: float,
@@ -166,9 +167,12 @@ def random_peak_deflection(config: Mapping[str, Any], speed_kmh: float,
     """
     cfg = _with_speed(config, speed_kmh)
     point, args = sample_args(cfg, irregularities)
-    out = map_samples(_sample_peaks, build(cfg, contact_table), args, threads,
-                      cfg["dask"]["scheduler_address"], desc=f"{speed_kmh:g} km/h",
-                      dashboard=cfg["dask"]["dashboard"])
+    groups = sample_groups(args, get(cfg["simulation"]["model"]).group_size)
+    out = [peaks for group in map_samples(_group_peaks, build(cfg, contact_table), groups,
+                                          threads, cfg["dask"]["scheduler_address"],
+                                          desc=f"{speed_kmh:g} km/h",
+                                          dashboard=cfg["dask"]["dashboard"])
+           for peaks in group]
     check_samples(point, out)
     return np.stack(out)
 

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import abc
 import importlib
-from collections.abc import Callable, Iterable, Mapping
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, ClassVar
 
@@ -150,6 +150,9 @@ class TrainTrackModel(abc.ABC):
         The allowed ``simulation.contact`` (normal contact laws).
     uses_contact_table : bool
         Whether :meth:`build` reads the contact table (``contact_table.nc``).
+    group_size : int
+        How many samples :meth:`simulate_samples` runs together (the batch hands it
+        groups of this size).
     """
 
     name: ClassVar[str]
@@ -157,6 +160,7 @@ class TrainTrackModel(abc.ABC):
     irregularities: ClassVar[tuple[str, ...]]
     contact_laws: ClassVar[tuple[str, ...]] = ("hertz",)
     uses_contact_table: ClassVar[bool] = False
+    group_size: ClassVar[int] = 1
 
     @abc.abstractmethod
     def check_config(self, config: Mapping[str, Any]) -> list[str]:
@@ -180,6 +184,20 @@ class TrainTrackModel(abc.ABC):
         (s), every variable of ``responses`` with dims (time, ...) and the model's
         diagnostics (``wheel_lift``: output steps with a wheel off the rail per wheel;
         ``contact_iterations`` per time step)."""
+
+    def simulate_samples(self, model: RunModel, x: np.ndarray | None,
+                         rails: Sequence[Mapping[str, np.ndarray] | None]
+                         ) -> list[dict[str, np.ndarray] | Exception]:
+        """Several runs on one grid ``x``, one per mapping of ``rails``: each run's
+        :meth:`simulate` result, or the error it failed with (the others run on). Here
+        one after the other; a model that runs samples together overrides it."""
+        out: list[dict[str, np.ndarray] | Exception] = []
+        for r in rails:
+            try:
+                out.append(self.simulate(model, x, r))
+            except Exception as err:  # noqa: BLE001 - a failure is the sample's own
+                out.append(err)
+        return out
 
     @abc.abstractmethod
     def static_response(self, model: RunModel, front_positions: np.ndarray

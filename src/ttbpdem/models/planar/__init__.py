@@ -33,6 +33,14 @@ iteration stops when every wheel's Hertz residual ``|F - H(dz)|`` is below
 ``contact_tolerance`` times the largest static wheel load; it converges because the
 neglected cross-compliances between wheelsets are small (measured in the tests).
 
+Samples in lockstep. The train is at the same place in every sample, so the rows a step
+solves and the contact points' compliances are the same in all of them: up to
+:data:`~ttbpdem.linalg.LANES` samples run in one time loop (:func:`simulate_samples`,
+which the batch calls with its groups), their track-bridge vectors the columns of one
+array, every solve one pass over the factor for all of them. Each sample's operations
+are those of a run alone, in the same order, so its results do not depend on the
+samples beside it (to the bit, tested), and a failed sample stops alone.
+
 Datum. Track and bridge displacements are measured from their equilibrium under their
 own weight (self-weight is static and linear, so it is left out); vehicle displacements
 from the unloaded vehicle standing on the undeformed smooth rail, wheels just touching.
@@ -43,8 +51,8 @@ Modules: :mod:`.model` (the data contract, :class:`Model`), :mod:`.assembly`
 (:func:`build_model`), :mod:`.contact` (contact laws and their solvers), :mod:`.rail`
 (the wheels on the rail), :mod:`.static` (static solutions), :mod:`.structures` (the
 time loop's typed numba structures), :mod:`.loop` (the time loop's kernels),
-:mod:`.run` (:func:`simulate`, :func:`simulate_moving_loads`); what the planar and the
-spatial model share is :mod:`ttbpdem.models.common`.
+:mod:`.run` (:func:`simulate`, :func:`simulate_samples`, :func:`simulate_moving_loads`);
+what the planar and the spatial model share is :mod:`ttbpdem.models.common`.
 
 References
 ----------
@@ -68,19 +76,20 @@ from typing import Any
 
 import xarray as xr
 
+from ttbpdem.linalg import LANES
 from ttbpdem.models import TrainTrackModel
 
 from .assembly import build_model
 from .contact import CONTACT_STEP_MAX, ContactChatterWarning, contact_step, warn_contact_chatter
 from .model import CONTACT_LAWS, IRREGULARITIES, RESPONSES, USES_CONTACT_TABLE, Model, check_config
-from .run import simulate, simulate_moving_loads
+from .run import simulate, simulate_moving_loads, simulate_samples
 from .static import rail_operator, static_equilibrium, static_response, static_track
 
 __all__ = ["RESPONSES", "IRREGULARITIES", "CONTACT_LAWS", "USES_CONTACT_TABLE",
            "CONTACT_STEP_MAX", "Model", "check_config", "build_model", "simulate",
-           "simulate_moving_loads", "static_response", "static_equilibrium", "rail_operator",
-           "static_track", "contact_step", "warn_contact_chatter", "ContactChatterWarning",
-           "PlanarModel", "MODEL"]
+           "simulate_samples", "simulate_moving_loads", "static_response",
+           "static_equilibrium", "rail_operator", "static_track", "contact_step",
+           "warn_contact_chatter", "ContactChatterWarning", "PlanarModel", "MODEL"]
 
 
 class PlanarModel(TrainTrackModel):
@@ -95,7 +104,9 @@ class PlanarModel(TrainTrackModel):
     contact_laws = CONTACT_LAWS
     uses_contact_table = USES_CONTACT_TABLE
     check_config = staticmethod(check_config)
+    group_size = LANES
     simulate = staticmethod(simulate)
+    simulate_samples = staticmethod(simulate_samples)
     static_response = staticmethod(static_response)
 
     def build(self, config: Mapping[str, Any], contact_table: xr.Dataset | None = None

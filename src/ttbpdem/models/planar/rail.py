@@ -51,8 +51,9 @@ def hermite_curvature_into(xi: float, le: float, out: np.ndarray) -> None:
 
 @kernel
 def follow_rail(x_front: float, dt: float, track: Track, vehicles: Vehicles, state: State,
-                wheels: Wheels) -> None:
-    """Set each rigid wheelset's velocity and acceleration to those of its contact point.
+                wheels: Wheels, lane: int) -> None:
+    """Set each rigid wheelset's velocity and acceleration to those of its contact point,
+    in lane ``lane``.
 
     A wheel that follows the rail at ``x = x_front - offset`` moving at ``v`` has
     ``z' = w_t + v (w_x + r_x)`` and ``z'' = w_tt + 2 v w_xt + v^2 (w_xx + r_xx)`` (``w``
@@ -68,6 +69,7 @@ def follow_rail(x_front: float, dt: float, track: Track, vehicles: Vehicles, sta
     offsets, speed, ws_dofs = vehicles.offsets, vehicles.speed, vehicles.wheelset_dofs
     rail_x0, rail_le, element_dofs = track.x0, track.element_length, track.element_dofs
     x0, dx, left, right = track.profile
+    left, right = left[lane], right[lane]
     elem, shape = wheels.elem, wheels.shape
     u, ud, ua, zd, za = state.u, state.ud, state.ua, state.zd, state.za
     slope, curv = wheels.scratch[2, :4], wheels.scratch[3, :4]
@@ -79,17 +81,17 @@ def follow_rail(x_front: float, dt: float, track: Track, vehicles: Vehicles, sta
         w_t = w_tt = w_x = w_xt = w_xx = 0.0
         for a in range(4):
             dof = element_dofs[elem[k], a]
-            w_t += shape[k, a] * ud[dof]
-            w_tt += shape[k, a] * ua[dof]
-            w_x += slope[a] * u[dof]
-            w_xt += slope[a] * ud[dof]
-            w_xx += curv[a] * u[dof]
+            w_t += shape[k, a] * ud[dof, lane]
+            w_tt += shape[k, a] * ua[dof, lane]
+            w_x += slope[a] * u[dof, lane]
+            w_xt += slope[a] * ud[dof, lane]
+            w_xx += curv[a] * u[dof, lane]
         r_x = 0.5 * (interp_slope_uniform(x, x0, dx, left)
                      + interp_slope_uniform(x, x0, dx, right))
         before = x - speed * dt
         r_x_before = 0.5 * (interp_slope_uniform(before, x0, dx, left)
                             + interp_slope_uniform(before, x0, dx, right))
         iv, j = k // 4, ws_dofs[k // 4, k % 4]
-        zd[iv, j] = w_t + speed * (w_x + r_x)
-        za[iv, j] = (w_tt + 2.0 * speed * w_xt + speed**2 * w_xx
+        zd[lane, iv, j] = w_t + speed * (w_x + r_x)
+        za[lane, iv, j] = (w_tt + 2.0 * speed * w_xt + speed**2 * w_xx
                      + speed * (r_x - r_x_before) / dt)

@@ -1,14 +1,16 @@
-"""Runs of the planar model: the train over a sample's rail irregularities
-(:func:`simulate`), and constant forces moving with the wheelsets
+"""Runs of the planar model: the train over samples of rail irregularities, up to
+:data:`~ttbpdem.linalg.LANES` of them in one time loop (:func:`simulate_samples`; one:
+:func:`simulate`), and constant forces moving with the wheelsets
 (:func:`simulate_moving_loads`)."""
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 
 import numpy as np
 
 from ttbpdem.contact.kernels import interp_uniform
+from ttbpdem.linalg import LANES
 from ttbpdem.models import SimulationDiverged, uniform_grid
 
 from .loop import NOT_CONVERGED, NOT_FINITE, time_loop
@@ -16,6 +18,7 @@ from .model import Model
 from .static import static_equilibrium, static_track
 from .structures import (
     Contact,
+    Lanes,
     Newmark,
     Profile,
     State,
@@ -25,6 +28,11 @@ from .structures import (
     Work,
     allocate_outputs,
 )
+
+#: The initial state of a run: wheel forces (n_wheelsets, 2), track-bridge displacements
+#: (n_dofs,), vehicle displacements (n_vehicles, n_v), and its irregularities (a
+#: :class:`Profile` of 1-D arrays, the run's row of the loop's).
+Start = tuple[np.ndarray, np.ndarray, np.ndarray, Profile]
 
 
 def _profile(model: Model, x: np.ndarray | None, left: np.ndarray | None,
@@ -52,27 +60,98 @@ def _profile(model: Model, x: np.ndarray | None, left: np.ndarray | None,
     return Profile(x0, dx, mean, mean)
 
 
-def _run(model: Model, force: np.ndarray, u: np.ndarray, z: np.ndarray, profile: Profile,
-         prescribed: bool) -> dict[str, np.ndarray]:
-    """The time loop from the static state ``u``, ``z``, ``force``; the result dict of
-    :func:`simulate`."""
-    u[model.active_end[0]:] = 0.0        # at rest ahead of the train and far behind it
-    u[:model.active_start[0]] = 0.0      # (ttbpdem.models.solve_rows)
+def _run(model: Model, starts: Sequence[Start], prescribed: bool
+         ) -> list[dict[str, np.ndarray] | SimulationDiverged]:
+    """The time loop of up to :data:`~ttbpdem.linalg.LANES` runs together, each from its
+    static state; each run's result dict of :func:`simulate`, or the error it failed
+    with. The runs' irregularities must share one grid."""
+    for _, u, _, _ in starts:
+        u[model.active_end[0]:] = 0.0        # at rest ahead of the train and far behind it
+        u[:model.active_start[0]] = 0.0      # (ttbpdem.models.solve_rows)
+    profiles = [p for *_, p in starts]
+    if any((p.x0, p.dx, p.left.size) != (profiles[0].x0, profiles[0].dx,
+                                         profiles[0].left.size) for p in profiles):
+        raise ValueError("the runs of one time loop must share one irregularity grid")
+    left = np.zeros((LANES, profiles[0].left.size))
+    right = np.zeros_like(left)
+    for c, p in enumerate(profiles):
+        left[c], right[c] = p.left, p.right
+    lanes = Lanes.of(len(starts))
+    state = State.at_rest([u for _, u, _, _ in starts], [z for _, _, z, _ in starts],
+                          [force for force, *_ in starts])
     out = allocate_outputs(model)
-    iterations = np.zeros(model.n_steps + 1, dtype=np.int64)
-    status, step = time_loop(Newmark.of(model), Track.of(model, profile), Vehicles.of(model),
-                             Contact.of(model, prescribed), State.at_rest(u, z, force),
-                             Work.of(model), Wheels.of(model), out, iterations)
-    if status == NOT_CONVERGED:
-        raise SimulationDiverged(f"contact iteration did not converge in {model.max_iterations} "
-                                 f"iterations at step {step} (t = {step * model.dt:.4f} s)")
-    if status == NOT_FINITE:
-        raise SimulationDiverged(f"non-finite state at step {step} (t = {step * model.dt:.4f} s)")
+    iterations = np.zeros((LANES, model.n_steps + 1), dtype=np.int64)
+    time_loop(Newmark.of(model),
+              Track.of(model, Profile(profiles[0].x0, profiles[0].dx, left, right)),
+              Vehicles.of(model), Contact.of(model, prescribed), state, Work.of(model),
+              Wheels.of(model), lanes, out, iterations)
     n_out = model.n_steps // model.output_every + 1
-    result = {"time": np.arange(n_out) * model.output_every * model.dt, **out._asdict()}
-    result["wheel_lift"] = np.sum(out.wheel_rail_normal_force <= 0.0, axis=0)
-    result["contact_iterations"] = iterations
-    return result
+    results: list[dict[str, np.ndarray] | SimulationDiverged] = []
+    for c in range(len(starts)):
+        step = int(lanes.step[c])
+        if lanes.status[c] == NOT_CONVERGED:
+            results.append(SimulationDiverged(
+                f"contact iteration did not converge in {model.max_iterations} iterations at "
+                f"step {step} (t = {step * model.dt:.4f} s)"))
+            continue
+        if lanes.status[c] == NOT_FINITE:
+            results.append(SimulationDiverged(
+                f"non-finite state at step {step} (t = {step * model.dt:.4f} s)"))
+            continue
+        result = {"time": np.arange(n_out) * model.output_every * model.dt,
+                  **{name: values[c] for name, values in out._asdict().items()}}
+        result["wheel_lift"] = np.sum(result["wheel_rail_normal_force"] <= 0.0, axis=0)
+        result["contact_iterations"] = iterations[c]
+        results.append(result)
+    return results
+
+
+def _start(model: Model, x: np.ndarray | None, rails: Mapping[str, np.ndarray] | None
+           ) -> Start:
+    """A run's irregularities (checked) and its static equilibrium at the initial wheel
+    positions (:func:`~ttbpdem.models.planar.static_equilibrium`)."""
+    if rails is None:
+        profile = _profile(model, None, None, None)
+    else:
+        profile = _profile(model, x, rails["vertical_left"], rails["vertical_right"])
+    positions = model.wheelset_positions(0.0)
+    r_left = np.array([interp_uniform(p, profile.x0, profile.dx, profile.left)
+                       for p in positions])
+    r_right = np.array([interp_uniform(p, profile.x0, profile.dx, profile.right)
+                        for p in positions])
+    u, z, force = static_equilibrium(model, r_left, r_right)
+    return force, u, z, profile
+
+
+def simulate_samples(model: Model, x: np.ndarray | None,
+                     rails: Sequence[Mapping[str, np.ndarray] | None]
+                     ) -> list[dict[str, np.ndarray] | Exception]:
+    """Run several samples on one grid ``x``, :data:`~ttbpdem.linalg.LANES` at a time in
+    one time loop; each sample's :func:`simulate` result, or the error it failed with
+    (the others run on: a failure is the sample's own).
+
+    The lanes of a loop share the structure's solves, so a group of ``LANES`` costs
+    little more than one sample (the planar paper case: ``make bench``); the results of
+    a sample do not depend on the samples beside it.
+    """
+    results: list[dict[str, np.ndarray] | Exception | None] = [None] * len(rails)
+    starts: list[tuple[int, Start]] = []
+    for i, r in enumerate(rails):
+        try:
+            starts.append((i, _start(model, x, r)))
+        except (ValueError, SimulationDiverged) as err:
+            results[i] = err
+    by_grid: dict[tuple[float, float, int], list[tuple[int, Start]]] = {}
+    for i, start in starts:         # a smooth run's grid is its own
+        profile = start[3]
+        by_grid.setdefault((profile.x0, profile.dx, profile.left.size), []).append((i, start))
+    for runs in by_grid.values():
+        for g in range(0, len(runs), LANES):
+            group = runs[g:g + LANES]
+            outs = _run(model, [start for _, start in group], prescribed=False)
+            for (i, _), out in zip(group, outs, strict=True):
+                results[i] = out
+    return results  # type: ignore[return-value]
 
 
 def simulate(model: Model, x: np.ndarray | None,
@@ -112,17 +191,10 @@ def simulate(model: Model, x: np.ndarray | None,
     SimulationDiverged
         If the contact iteration fails or the state becomes non-finite.
     """
-    if rails is None:
-        profile = _profile(model, None, None, None)
-    else:
-        profile = _profile(model, x, rails["vertical_left"], rails["vertical_right"])
-    positions = model.wheelset_positions(0.0)
-    r_left = np.array([interp_uniform(p, profile.x0, profile.dx, profile.left)
-                       for p in positions])
-    r_right = np.array([interp_uniform(p, profile.x0, profile.dx, profile.right)
-                        for p in positions])
-    u, z, force = static_equilibrium(model, r_left, r_right)
-    return _run(model, force, u, z, profile, prescribed=False)
+    out = _run(model, [_start(model, x, rails)], prescribed=False)[0]
+    if isinstance(out, Exception):
+        raise out
+    return out
 
 
 def simulate_moving_loads(model: Model, loads: np.ndarray) -> dict[str, np.ndarray]:
@@ -150,7 +222,9 @@ def simulate_moving_loads(model: Model, loads: np.ndarray) -> dict[str, np.ndarr
     u = static_track(model, model.wheelset_positions(0.0), flat)
     force = np.stack([flat, np.zeros_like(flat)], axis=1)
     z = np.zeros((model.n_vehicles, model.vehicle_mass.shape[1]))
-    out = _run(model, force, u, z, Profile(0.0, 1.0, np.zeros(2), np.zeros(2)),
-               prescribed=True)
+    out = _run(model, [(force, u, z, Profile(0.0, 1.0, np.zeros(2), np.zeros(2)))],
+               prescribed=True)[0]
+    if isinstance(out, Exception):
+        raise out
     return {key: out[key] for key in ("time", "bridge_midspan_deflection",
                                       "bridge_midspan_acceleration")}

@@ -5,7 +5,12 @@ typed tuple: each field keeps its own type, array layouts included). They are bu
 from a :class:`~ttbpdem.models.planar.model.Model` for each run (cheap: the
 arrays are the model's own, or new zeros), so a model changed with
 :func:`dataclasses.replace` runs as it is. Units: m, s, N; arrays in the
-position-sorted DOF order of the track-bridge model.
+position-sorted DOF order of the track-bridge model. The runs that go together are
+lanes (:data:`~ttbpdem.linalg.LANES`): each per-run array has a lane axis, the second
+of the track-bridge vectors (a run a column, which the lane kernels solve at once) and
+the first of the rest. A kernel that reads a structure's field counts a reference to
+the array (an atomic increment and decrement), so the structures hold every lane
+rather than a structure per lane, and the kernels loop over the lanes.
 
 :class:`Outputs` has the fields of :data:`~ttbpdem.models.planar.model.RESPONSES`, in
 their order, each allocated from its ``dims``: a new response is its entry there and
@@ -17,6 +22,8 @@ from __future__ import annotations
 from typing import NamedTuple
 
 import numpy as np
+
+from ttbpdem.linalg import LANES
 
 from ..common import EnvelopeFactor
 from .model import RESPONSES, Model
@@ -54,8 +61,8 @@ class Newmark(NamedTuple):
 
 
 class Profile(NamedTuple):
-    """The rail irregularities of a run on a uniform grid (``x0``, ``dx``, m), m,
-    positive down: what the left and the right wheels ride on."""
+    """The rail irregularities of the lanes' runs on one uniform grid (``x0``, ``dx``,
+    m), m, positive down: what the left and the right wheels ride on, (LANES, nx)."""
 
     x0: float
     dx: float
@@ -136,9 +143,11 @@ class Contact(NamedTuple):
 
 
 class State(NamedTuple):
-    """The state of a step: track-bridge displacements ``u`` (n_dofs,), velocities,
-    accelerations; vehicle ones ``z`` (n_vehicles, n_v); wheel forces ``force``
-    (n_wheelsets, 2) N, (left, right)."""
+    """The state of a step, each sample a lane (:data:`~ttbpdem.linalg.LANES`): the
+    track-bridge displacements ``u``, velocities ``ud``, accelerations ``ua`` (n_dofs,
+    LANES: a lane a column, which the lane kernels of :mod:`ttbpdem.linalg` solve at
+    once); the vehicle ones ``z``, ``zd``, ``za`` (LANES, n_vehicles, n_v); the wheel
+    forces ``force`` (LANES, n_wheelsets, 2) N, (left, right)."""
 
     u: np.ndarray
     ud: np.ndarray
@@ -149,16 +158,26 @@ class State(NamedTuple):
     force: np.ndarray
 
     @classmethod
-    def at_rest(cls, u: np.ndarray, z: np.ndarray, force: np.ndarray) -> State:
-        """The state of displacements ``u``, ``z`` and forces ``force`` at rest."""
-        return cls(u, np.zeros(u.size), np.zeros(u.size), z, np.zeros_like(z),
-                   np.zeros_like(z), force)
+    def at_rest(cls, u: list[np.ndarray], z: list[np.ndarray], force: list[np.ndarray]
+                ) -> State:
+        """At rest at the displacements ``u``, ``z`` and forces ``force`` of each run (at
+        most ``LANES``; the lanes beyond are zero)."""
+        if not 1 <= len(u) <= LANES:
+            raise ValueError(f"1 to {LANES} runs go together, got {len(u)}")
+        lanes_u = np.zeros((u[0].size, LANES))
+        lanes_z = np.zeros((LANES, *z[0].shape))
+        lanes_f = np.zeros((LANES, *force[0].shape))
+        for c in range(len(u)):
+            lanes_u[:, c], lanes_z[c], lanes_f[c] = u[c], z[c], force[c]
+        return cls(lanes_u, np.zeros_like(lanes_u), np.zeros_like(lanes_u), lanes_z,
+                   np.zeros_like(lanes_z), np.zeros_like(lanes_z), lanes_f)
 
 
 class Work(NamedTuple):
-    """Track-bridge and vehicle vectors of a step: the right-hand side ``rhs`` and the
-    Newmark operands ``tmp1``, ``tmp2`` of the next one; the contact corrections
-    ``corr`` and their sum ``corr_sum``; the step's solution ``u_new``, ``z_new``; one
+    """The vectors of a step, a column or a row per lane like :class:`State`'s: the
+    track-bridge right-hand side ``rhs`` and the Newmark operands ``tmp1``, ``tmp2`` of
+    the next one; the contact corrections ``corr`` and their sum ``corr_sum``; the
+    step's solution ``u_new`` (n_dofs, LANES), ``z_new`` (LANES, n_vehicles, n_v); one
     vehicle's right-hand side ``vrhs``."""
 
     rhs: np.ndarray
@@ -174,58 +193,83 @@ class Work(NamedTuple):
     def of(cls, model: Model) -> Work:
         """Zero vectors for ``model``."""
         n, n_v = model.n_dofs, model.vehicle_mass.shape[1]
-        return cls(*(np.zeros(n) for _ in range(6)), np.zeros((model.n_vehicles, n_v)),
-                   np.zeros(n_v))
+        return cls(*(np.zeros((n, LANES)) for _ in range(6)),
+                   np.zeros((LANES, model.n_vehicles, n_v)), np.zeros(n_v))
 
 
 class Wheels(NamedTuple):
-    """The contact points of a step and the contact iteration's arrays, per wheelset.
+    """The contact points of a step and the contact iteration's arrays.
 
-    ``elem`` the rail element under the wheelset and ``shape`` (n_wheelsets, 4) its
-    Hermite weights; ``r_left``, ``r_right`` the irregularities under its wheels (m);
-    ``comp``, ``comp_off`` the tridiagonal point compliance of rail and wheelsets
-    (m/N) and its rail part ``rail_comp``, ``rail_comp_off``; the approaches
-    ``d_left``, ``d_right`` (m); the wheelset forces ``s_cur`` before and ``s_new`` after
-    a Newton solve and their increment ``d_s`` (N); ``scratch`` (4, n_wheelsets); the
-    rail's motion under each wheelset by the local corrections ``local`` (m).
+    The same in every lane (the train is at one place): ``elem`` the rail element under
+    each wheelset and ``shape`` (n_wheelsets, 4) its Hermite weights; ``comp``,
+    ``comp_off`` the tridiagonal point compliance of rail and wheelsets (m/N) and its
+    rail part ``rail_comp``, ``rail_comp_off``; ``scratch`` (4, n_wheelsets). Per lane
+    (LANES, n_wheelsets): the irregularities under the wheels ``r_left``, ``r_right``
+    (m); the approaches ``d_left``, ``d_right`` (m); the wheelset forces ``s_cur`` before
+    and ``s_new`` after a Newton solve and their increment ``d_s`` (N); the rail's motion
+    under each wheelset by the local corrections ``local`` (m).
     """
 
     elem: np.ndarray
     shape: np.ndarray
-    r_left: np.ndarray
-    r_right: np.ndarray
     comp: np.ndarray
     comp_off: np.ndarray
+    rail_comp: np.ndarray
+    rail_comp_off: np.ndarray
+    scratch: np.ndarray
+    r_left: np.ndarray
+    r_right: np.ndarray
     d_left: np.ndarray
     d_right: np.ndarray
     s_cur: np.ndarray
     s_new: np.ndarray
     d_s: np.ndarray
-    scratch: np.ndarray
-    rail_comp: np.ndarray
-    rail_comp_off: np.ndarray
     local: np.ndarray
 
     @classmethod
     def of(cls, model: Model) -> Wheels:
         """Zero arrays for the wheelsets of ``model``."""
         n_ws = model.offsets.size
+        n_off = max(n_ws - 1, 1)
         return cls(np.zeros(n_ws, dtype=np.int64), np.zeros((n_ws, 4)), np.zeros(n_ws),
-                   np.zeros(n_ws), np.zeros(n_ws), np.zeros(max(n_ws - 1, 1)),
-                   *(np.zeros(n_ws) for _ in range(5)), np.zeros((4, n_ws)), np.zeros(n_ws),
-                   np.zeros(max(n_ws - 1, 1)), np.zeros(n_ws))
+                   np.zeros(n_off), np.zeros(n_ws), np.zeros(n_off), np.zeros((4, n_ws)),
+                   *(np.zeros((LANES, n_ws)) for _ in range(8)))
+
+
+class Lanes(NamedTuple):
+    """Which lanes run and how they end (each (LANES,)): ``live`` the lane runs a sample
+    that has not failed (a lane without one, or failed, stays at zero); ``status``,
+    ``step`` how and when it ended (:data:`~ttbpdem.models.planar.loop.OK` ...); ``it``
+    its contact corrections in the step; ``pending`` whether its contact iteration is
+    still running; ``structure`` whether its correction goes through the structure's
+    solve."""
+
+    live: np.ndarray
+    status: np.ndarray
+    step: np.ndarray
+    it: np.ndarray
+    pending: np.ndarray
+    structure: np.ndarray
+
+    @classmethod
+    def of(cls, n_runs: int) -> Lanes:
+        """The first ``n_runs`` lanes live."""
+        live = np.zeros(LANES, dtype=np.bool_)
+        live[:n_runs] = True
+        return cls(live, *(np.zeros(LANES, dtype=np.int64) for _ in range(3)),
+                   np.zeros(LANES, dtype=np.bool_), np.zeros(LANES, dtype=np.bool_))
 
 
 #: The recorded responses: a field per entry of RESPONSES, in its order, each of shape
-#: (n_out, *dims) (:func:`allocate_outputs`).
+#: (LANES, n_out, *dims) (:func:`allocate_outputs`).
 Outputs = NamedTuple("Outputs", [(name, np.ndarray) for name in RESPONSES])
 
 
 def allocate_outputs(model: Model) -> Outputs:
-    """Zero arrays of :class:`Outputs`, shape ``(n_out, *sizes of the dims)``, with
+    """Zero arrays of :class:`Outputs`, shape ``(LANES, n_out, *sizes of the dims)``, with
     ``n_out = n_steps // output_every + 1`` output steps."""
     n_out = model.n_steps // model.output_every + 1
     sizes = {"span": model.n_spans, "vehicle": model.n_vehicles, "wheelset": WHEELSETS,
              "side": SIDES}
-    return Outputs(*(np.zeros((n_out, *(sizes[dim] for dim in response.dims)))
+    return Outputs(*(np.zeros((LANES, n_out, *(sizes[dim] for dim in response.dims)))
                      for response in RESPONSES.values()))
