@@ -1,5 +1,4 @@
-"""The fast solver's fused kernel against the two kernels it fuses, and the lane kernels
-against the single ones, column by column (ttbpdem.linalg)."""
+"""The lane kernels against the single ones, column by column (ttbpdem.linalg)."""
 
 from __future__ import annotations
 
@@ -17,32 +16,11 @@ def banded_spd(n: int, width: int, rng: np.random.Generator) -> sp.csr_matrix:
     return (a + sp.identity(n) * (2.0 * width + 2.0)).tocsr()
 
 
-def test_newmark_forward_solve_is_the_right_hand_side_then_the_forward_substitution():
-    rng = np.random.default_rng(0)
-    n, start, end = 60, 12, 50
-    first, lo_ptr, lo_val, _, _, inv_diag = linalg.envelope_factor(banded_spd(n, 4, rng))
-    indptr, indices, m_val, c_val = linalg.union_csr(banded_spd(n, 3, rng),
-                                                     banded_spd(n, 2, rng))
-    vm, vc, loads = rng.normal(size=(3, n))
-    loads[:start] = 0.0
-    loads[end:] = 0.0
-    expected = loads.copy()
-    rhs = np.zeros(n)
-    linalg.newmark_rhs(indptr, indices, m_val, c_val, vm, vc, rhs, start, end)
-    expected[start:end] += rhs[start:end]
-    linalg.forward_solve(first, lo_ptr, lo_val, inv_diag, expected, start, end)
-    fused = loads.copy()
-    linalg.newmark_forward_solve(indptr, indices, m_val, c_val, vm, vc, first, lo_ptr, lo_val,
-                                 inv_diag, fused, start, end)
-    np.testing.assert_allclose(fused, expected, rtol=1e-12, atol=1e-12 * np.abs(expected).max())
-    assert np.all(fused[:start] == 0.0) and np.array_equal(fused[end:], loads[end:])
-
-
 def test_the_lane_kernels_solve_each_column_as_the_single_kernels_do():
     """Four right-hand sides at once: each column's forward and back substitution and
     Newmark right-hand side are the single kernels' to the bit (the same operations in
-    the same order), the fused one's to rounding, and a column's result does not depend
-    on the others (a zero column stays zero)."""
+    the same order), and a column's result does not depend on the others (a zero column
+    stays zero); the substitutions solve the leading system."""
     rng = np.random.default_rng(1)
     n, start, end = 70, 9, 61
     matrix = banded_spd(n, 5, rng)
@@ -60,9 +38,6 @@ def test_the_lane_kernels_solve_each_column_as_the_single_kernels_do():
     linalg.backward_solve_lanes(up_ptr, up_val, inv_diag, lanes, start, end)
     rhs = np.zeros((n, linalg.LANES))
     linalg.newmark_rhs_lanes(*newmark, vm, vc, rhs, start, end)
-    fused = b.copy()
-    linalg.newmark_forward_solve_lanes(*newmark, vm, vc, first, lo_ptr, lo_val, inv_diag,
-                                       fused, start, end)
     for c in range(linalg.LANES):
         single = b[:, c].copy()
         linalg.forward_solve(first, lo_ptr, lo_val, inv_diag, single, start, end)
@@ -71,11 +46,6 @@ def test_the_lane_kernels_solve_each_column_as_the_single_kernels_do():
         one = np.zeros(n)
         linalg.newmark_rhs(*newmark, vm[:, c].copy(), vc[:, c].copy(), one, start, end)
         np.testing.assert_array_equal(rhs[:, c], one)
-        expected = b[:, c].copy()
-        linalg.newmark_forward_solve(*newmark, vm[:, c].copy(), vc[:, c].copy(), first,
-                                     lo_ptr, lo_val, inv_diag, expected, start, end)
-        np.testing.assert_allclose(fused[:, c], expected, rtol=1e-12,
-                                   atol=1e-12 * np.abs(expected).max())
     assert np.all(lanes[:, 2] == 0.0) and np.abs(lanes[start:end, 0]).min() > 0.0
     # the rows from start of the leading end x end system's solution (loads from start on)
     direct = np.linalg.solve(matrix.toarray()[:end, :end], b[:end, 0])

@@ -26,8 +26,8 @@ from .jit import kernel
 __all__ = ["Assembler", "LANES", "backward_solve", "backward_solve_lanes",
            "backward_solve_reassociated", "csr", "element_compliance", "envelope_factor",
            "envelope_solve", "forward_solve", "forward_solve_lanes", "hold_at_rest", "kernel",
-           "newmark_advance", "newmark_forward_solve", "newmark_forward_solve_lanes",
-           "newmark_operands", "newmark_rhs", "newmark_rhs_lanes", "union_csr"]
+           "newmark_advance", "newmark_operands", "newmark_rhs", "newmark_rhs_lanes",
+           "union_csr"]
 
 #: Samples solved together by the ``*_lanes`` kernels (written out for four): their
 #: vectors are the columns of an ``(n, LANES)`` C-ordered array, so each entry of the
@@ -180,38 +180,6 @@ def newmark_rhs(indptr: np.ndarray, indices: np.ndarray, m_val: np.ndarray,
         out[i] = sm + sc
 
 
-@numba.njit(cache=True, error_model="numpy", fastmath={"reassoc", "contract"})
-def newmark_forward_solve(indptr: np.ndarray, indices: np.ndarray, m_val: np.ndarray,
-                          c_val: np.ndarray, vm: np.ndarray, vc: np.ndarray,
-                          first: np.ndarray, lo_ptr: np.ndarray, lo_val: np.ndarray,
-                          inv_diag: np.ndarray, b: np.ndarray, start: int, end: int) -> None:
-    """Solve ``L y = M vm + C vc + b`` in place for rows ``start`` to ``end - 1``:
-    :func:`newmark_rhs` and :func:`forward_solve` in one pass over the rows.
-
-    ``b`` holds the loads in rows ``start`` to ``end - 1`` on entry (N) and zero below
-    ``start``, as :func:`forward_solve` requires. A row's products do not depend on the
-    substitution's chain of unknowns, so they run while it waits for the previous row
-    (the substitution is latency-bound): on the planar paper case's rows 14.0-14.7 us
-    against 16.4 us for the two kernels, 4-6 % of a sample. The sums are reassociated
-    (``fastmath`` ``reassoc`` and ``contract``), so the rounding differs from theirs:
-    only the planar model's ``simulation.solver: fast`` uses it (on the spatial model's
-    wider rows the whole sample was no faster, ``docs/performance.md``).
-    """
-    for i in range(start, end):
-        lo, hi = indptr[i], indptr[i + 1]
-        cols, m_row, c_row = indices[lo:hi], m_val[lo:hi], c_val[lo:hi]
-        sm = 0.0
-        sc = 0.0
-        for p in range(cols.size):
-            sm += m_row[p] * vm[cols[p]]
-            sc += c_row[p] * vc[cols[p]]
-        row, known = lo_val[lo_ptr[i]:lo_ptr[i + 1]], b[first[i]:i]
-        s = b[i] + (sm + sc)
-        for k in range(row.size):
-            s -= row[k] * known[k]
-        b[i] = s * inv_diag[i]
-
-
 # Lane kernels: the same rows as the kernels above, for the four columns of ``b``
 # (n, LANES) at once, written out lane by lane (a loop over the lanes kept its sums in
 # memory: the right-hand side took twice as long). Each lane's operations are those of
@@ -283,36 +251,6 @@ def newmark_rhs_lanes(indptr: np.ndarray, indices: np.ndarray, m_val: np.ndarray
             c2 += cv * xc[j + 2]
             c3 += cv * xc[j + 3]
         y[4 * i], y[4 * i + 1], y[4 * i + 2], y[4 * i + 3] = m0 + c0, m1 + c1, m2 + c2, m3 + c3
-
-
-@numba.njit(cache=True, error_model="numpy", fastmath={"reassoc", "contract"})
-def newmark_forward_solve_lanes(indptr: np.ndarray, indices: np.ndarray, m_val: np.ndarray,
-                                c_val: np.ndarray, vm: np.ndarray, vc: np.ndarray,
-                                first: np.ndarray, lo_ptr: np.ndarray, lo_val: np.ndarray,
-                                inv_diag: np.ndarray, b: np.ndarray, start: int,
-                                end: int) -> None:
-    """:func:`newmark_forward_solve` of each column of ``vm``, ``vc``, ``b`` (n,
-    :data:`LANES` each, C order), reassociated as it is."""
-    xm, xc, x = vm.reshape(-1), vc.reshape(-1), b.reshape(-1)
-    for i in range(start, end):
-        lo, hi = indptr[i], indptr[i + 1]
-        cols, m_row, c_row = indices[lo:hi], m_val[lo:hi], c_val[lo:hi]
-        s0, s1, s2, s3 = x[4 * i], x[4 * i + 1], x[4 * i + 2], x[4 * i + 3]
-        for p in range(cols.size):
-            m, cv, j = m_row[p], c_row[p], 4 * cols[p]
-            s0 += m * xm[j] + cv * xc[j]
-            s1 += m * xm[j + 1] + cv * xc[j + 1]
-            s2 += m * xm[j + 2] + cv * xc[j + 2]
-            s3 += m * xm[j + 3] + cv * xc[j + 3]
-        row, known = lo_val[lo_ptr[i]:lo_ptr[i + 1]], x[4 * first[i]:4 * i]
-        for k in range(row.size):
-            v = row[k]
-            s0 -= v * known[4 * k]
-            s1 -= v * known[4 * k + 1]
-            s2 -= v * known[4 * k + 2]
-            s3 -= v * known[4 * k + 3]
-        d = inv_diag[i]
-        x[4 * i], x[4 * i + 1], x[4 * i + 2], x[4 * i + 3] = s0 * d, s1 * d, s2 * d, s3 * d
 
 
 @numba.njit(cache=True)

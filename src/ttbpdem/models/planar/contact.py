@@ -92,12 +92,19 @@ def tridiagonal_row(diag: np.ndarray, off: np.ndarray, new: np.ndarray, cur: np.
                     k: int) -> float:
     """Row ``k`` of ``c (new - cur)`` for the tridiagonal wheelset compliance ``c``
     (``diag``, ``off[k]`` between wheelsets ``k`` and ``k + 1``; m/N): the rail
-    approach (m) of force increments ``new - cur`` (N)."""
+    approach (m) of force increments ``new - cur`` (N).
+
+    Without a branch (the neighbours' terms at the ends are read at ``k`` itself and
+    weighted by zero, which adds an exact zero): numba counts the references of the
+    arrays a function with branches reads, an atomic increment and decrement each,
+    which cost a third of a planar sample before."""
+    last = new.size - 1
+    below, above, link = max(k - 1, 0), min(k + 1, last), min(k, off.size - 1)
+    has_below = 1.0 if k > 0 else 0.0
+    has_above = 1.0 if k < last else 0.0
     value = diag[k] * (new[k] - cur[k])
-    if k > 0:
-        value += off[k - 1] * (new[k - 1] - cur[k - 1])
-    if k < new.size - 1:
-        value += off[k] * (new[k + 1] - cur[k + 1])
+    value += has_below * (off[below] * (new[below] - cur[below]))
+    value += has_above * (off[link] * (new[above] - cur[above]))
     return value
 
 

@@ -135,7 +135,7 @@ def retire(state: State, work: Work, lanes: Lanes, lane: int, status: int, step:
 
 @kernel
 def predict(newmark: Newmark, track: Track, vehicles: Vehicles, state: State, work: Work,
-            wheels: Wheels, lanes: Lanes, start: int, end: int, fast: bool) -> None:
+            wheels: Wheels, lanes: Lanes, start: int, end: int) -> None:
     """Every live lane's step solution ``work.u_new``, ``work.z_new`` under the previous
     step's contact forces.
 
@@ -145,32 +145,22 @@ def predict(newmark: Newmark, track: Track, vehicles: Vehicles, state: State, wo
     (:func:`~ttbpdem.models.common.vehicle_rhs`) less the forces (the wheels push their
     wheelset up), times its effective inverse
     (:func:`~ttbpdem.models.common.vehicle_solve`). The structure's rows ``start`` to
-    ``end - 1``; those below are zero in ``work.rhs``, those from ``end`` on too. With
-    ``fast`` (``simulation.solver: fast``) the right-hand side's products are fused
-    into the forward substitution (:func:`~ttbpdem.linalg.newmark_forward_solve_lanes`).
+    ``end - 1``; those below are zero in ``work.rhs``, those from ``end`` on too.
     """
     e, rhs, z_new, vrhs = newmark.effective, work.rhs, work.z_new, work.vrhs
     element_dofs, elem, shape, live = track.element_dofs, wheels.elem, wheels.shape, lanes.live
     mass, damping, gravity = vehicles.mass, vehicles.damping, vehicles.gravity
     inverse, ws_dofs = vehicles.effective_inverse, vehicles.wheelset_dofs
     z, zd, za, force = state.z, state.zd, state.za, state.force
-    if fast:
-        rhs[start:end] = 0.0
-    else:
-        linalg.newmark_rhs_lanes(newmark.indptr, newmark.indices, newmark.mass,
-                                 newmark.damping, work.tmp1, work.tmp2, rhs, start, end)
+    linalg.newmark_rhs_lanes(newmark.indptr, newmark.indices, newmark.mass,
+                             newmark.damping, work.tmp1, work.tmp2, rhs, start, end)
     for c in range(LANES):
         if live[c]:
             for k in range(elem.size):
                 s = force[c, k, 0] + force[c, k, 1]
                 for a in range(4):
                     rhs[element_dofs[elem[k], a], c] += s * shape[k, a]
-    if fast:
-        linalg.newmark_forward_solve_lanes(newmark.indptr, newmark.indices, newmark.mass,
-                                           newmark.damping, work.tmp1, work.tmp2, e.first,
-                                           e.lo_ptr, e.lo_val, e.inv_diag, rhs, start, end)
-    else:
-        linalg.forward_solve_lanes(e.first, e.lo_ptr, e.lo_val, e.inv_diag, rhs, start, end)
+    linalg.forward_solve_lanes(e.first, e.lo_ptr, e.lo_val, e.inv_diag, rhs, start, end)
     linalg.backward_solve_lanes(e.up_ptr, e.up_val, e.inv_diag, rhs, start, end)
     work.u_new[start:end] = rhs[start:end]      # the rest is zero in both
     for c in range(LANES):
@@ -452,8 +442,7 @@ def time_loop(newmark: Newmark, track: Track, vehicles: Vehicles, contact: Conta
             t = step * dt
             x_front = vehicles.x_start + vehicles.speed * t
             lo = contact_geometry(x_front, track, vehicles, wheels, lanes)
-            predict(newmark, track, vehicles, state, work, wheels, lanes, start, end,
-                    contact.local)
+            predict(newmark, track, vehicles, state, work, wheels, lanes, start, end)
             iterate_contact(newmark, track, vehicles, contact, state, work, wheels, lanes,
                             start, lo, end, step)
             for c in range(LANES):
