@@ -134,8 +134,38 @@ def retire(state: State, work: Work, lanes: Lanes, lane: int, status: int, step:
 
 
 @kernel
+def alone(lanes: Lanes) -> bool:
+    """Whether lane 0 is the only live one (a run on its own): the solves then take the
+    single kernels on its column, which cost less than the lane kernels on all four
+    (the same operations on it in the same order: the same bits)."""
+    if not lanes.live[0]:
+        return False
+    for c in range(1, LANES):
+        if lanes.live[c]:
+            return False
+    return True
+
+
+@kernel
+def solve_lanes(e: EnvelopeFactor, b: np.ndarray, start: int, lo: int, end: int,
+                single: bool) -> None:
+    """The forward substitution of the rows ``lo`` to ``end - 1`` of every lane of ``b``
+    (n_dofs, LANES) and the back substitution of the rows ``start`` to ``end - 1``
+    (:func:`~ttbpdem.linalg.forward_solve_lanes`, :func:`~ttbpdem.linalg.
+    backward_solve_lanes`; ``single``: of lane 0 alone, :func:`~ttbpdem.linalg.
+    forward_solve`)."""
+    if single:
+        x = b[:, 0]
+        linalg.forward_solve(e.first, e.lo_ptr, e.lo_val, e.inv_diag, x, lo, end)
+        linalg.backward_solve(e.up_ptr, e.up_val, e.inv_diag, x, start, end)
+    else:
+        linalg.forward_solve_lanes(e.first, e.lo_ptr, e.lo_val, e.inv_diag, b, lo, end)
+        linalg.backward_solve_lanes(e.up_ptr, e.up_val, e.inv_diag, b, start, end)
+
+
+@kernel
 def predict(newmark: Newmark, track: Track, vehicles: Vehicles, state: State, work: Work,
-            wheels: Wheels, lanes: Lanes, start: int, end: int) -> None:
+            wheels: Wheels, lanes: Lanes, start: int, end: int, single: bool) -> None:
     """Every live lane's step solution ``work.u_new``, ``work.z_new`` under the previous
     step's contact forces.
 
@@ -146,22 +176,26 @@ def predict(newmark: Newmark, track: Track, vehicles: Vehicles, state: State, wo
     wheelset up), times its effective inverse
     (:func:`~ttbpdem.models.common.vehicle_solve`). The structure's rows ``start`` to
     ``end - 1``; those below are zero in ``work.rhs``, those from ``end`` on too.
+    ``single``: lane 0 runs alone (:func:`alone`).
     """
     e, rhs, z_new, vrhs = newmark.effective, work.rhs, work.z_new, work.vrhs
     element_dofs, elem, shape, live = track.element_dofs, wheels.elem, wheels.shape, lanes.live
     mass, damping, gravity = vehicles.mass, vehicles.damping, vehicles.gravity
     inverse, ws_dofs = vehicles.effective_inverse, vehicles.wheelset_dofs
     z, zd, za, force = state.z, state.zd, state.za, state.force
-    linalg.newmark_rhs_lanes(newmark.indptr, newmark.indices, newmark.mass,
-                             newmark.damping, work.tmp1, work.tmp2, rhs, start, end)
+    if single:
+        linalg.newmark_rhs(newmark.indptr, newmark.indices, newmark.mass, newmark.damping,
+                           work.tmp1[:, 0], work.tmp2[:, 0], rhs[:, 0], start, end)
+    else:
+        linalg.newmark_rhs_lanes(newmark.indptr, newmark.indices, newmark.mass,
+                                 newmark.damping, work.tmp1, work.tmp2, rhs, start, end)
     for c in range(LANES):
         if live[c]:
             for k in range(elem.size):
                 s = force[c, k, 0] + force[c, k, 1]
                 for a in range(4):
                     rhs[element_dofs[elem[k], a], c] += s * shape[k, a]
-    linalg.forward_solve_lanes(e.first, e.lo_ptr, e.lo_val, e.inv_diag, rhs, start, end)
-    linalg.backward_solve_lanes(e.up_ptr, e.up_val, e.inv_diag, rhs, start, end)
+    solve_lanes(e, rhs, start, start, end, single)
     work.u_new[start:end] = rhs[start:end]      # the rest is zero in both
     for c in range(LANES):
         if live[c]:
@@ -175,14 +209,14 @@ def predict(newmark: Newmark, track: Track, vehicles: Vehicles, state: State, wo
 
 @kernel
 def structure_correction(e: EnvelopeFactor, element_dofs: np.ndarray, work: Work,
-                         wheels: Wheels, lanes: Lanes, start: int, lo: int, end: int
-                         ) -> None:
+                         wheels: Wheels, lanes: Lanes, start: int, lo: int, end: int,
+                         single: bool) -> None:
     """The structure's response to the wheelset force increments ``wheels.d_s[c]`` (N)
     of every lane ``c`` with ``lanes.structure[c]``, added to its ``u_new``, rows ``lo``
     to ``end - 1``, and summed in its ``corr_sum`` (its ``lanes.it[c]``-th correction;
     the rows below, behind the train, are completed once per step from it:
     :func:`advance`). The other lanes' columns are solved as zeros and left alone; the
-    rows below ``start`` are not read."""
+    rows below ``start`` are not read. ``single``: lane 0 runs alone (:func:`alone`)."""
     corr, corr_sum, u_new, structure, it = (work.corr, work.corr_sum, work.u_new,
                                             lanes.structure, lanes.it)
     elem, shape, d_s = wheels.elem, wheels.shape, wheels.d_s
@@ -192,8 +226,7 @@ def structure_correction(e: EnvelopeFactor, element_dofs: np.ndarray, work: Work
             for k in range(elem.size):
                 for a in range(4):
                     corr[element_dofs[elem[k], a], c] += d_s[c, k] * shape[k, a]
-    linalg.forward_solve_lanes(e.first, e.lo_ptr, e.lo_val, e.inv_diag, corr, lo, end)
-    linalg.backward_solve_lanes(e.up_ptr, e.up_val, e.inv_diag, corr, lo, end)
+    solve_lanes(e, corr, lo, lo, end, single)
     for c in range(LANES):
         if structure[c]:
             first = it[c] == 1
@@ -264,7 +297,7 @@ def lane_forces(rigid: bool, tolerance: float, max_iterations: int, hertz_g: np.
 @kernel
 def iterate_contact(newmark: Newmark, track: Track, vehicles: Vehicles, contact: Contact,
                     state: State, work: Work, wheels: Wheels, lanes: Lanes, start: int,
-                    lo: int, end: int, step: int) -> None:
+                    lo: int, end: int, step: int, single: bool) -> None:
     """Correct every live lane's step solution until its contact residuals are within
     the tolerance (its corrections into ``lanes.it``); a lane that takes more than
     ``max_iterations`` ends as :data:`NOT_CONVERGED`. With prescribed forces nothing is
@@ -322,7 +355,7 @@ def iterate_contact(newmark: Newmark, track: Track, vehicles: Vehicles, contact:
             return
         if solve:
             structure_correction(newmark.effective, element_dofs, work, wheels, lanes, start,
-                                 lo, end)
+                                 lo, end, single)
         for c in range(LANES):
             if not pending[c]:
                 continue
@@ -341,7 +374,7 @@ def iterate_contact(newmark: Newmark, track: Track, vehicles: Vehicles, contact:
 
 @kernel
 def advance(newmark: Newmark, state: State, work: Work, lanes: Lanes, lo: int, start: int,
-            end: int, step: int) -> None:
+            end: int, step: int, single: bool) -> None:
     """Complete the step and advance every live lane's state to it; a lane whose state
     is no longer finite ends as :data:`NOT_FINITE`.
 
@@ -360,7 +393,10 @@ def advance(newmark: Newmark, state: State, work: Work, lanes: Lanes, lo: int, s
             corr_sum[lo:end, c] = 0.0
     if corrected:
         corr_sum[start:lo] = 0.0
-        linalg.backward_solve_lanes(e.up_ptr, e.up_val, e.inv_diag, corr_sum, start, lo)
+        if single:
+            linalg.backward_solve(e.up_ptr, e.up_val, e.inv_diag, corr_sum[:, 0], start, lo)
+        else:
+            linalg.backward_solve_lanes(e.up_ptr, e.up_val, e.inv_diag, corr_sum, start, lo)
         for i in range(start, lo):
             for c in range(LANES):
                 u_new[i, c] += corr_sum[i, c]
@@ -442,12 +478,13 @@ def time_loop(newmark: Newmark, track: Track, vehicles: Vehicles, contact: Conta
             t = step * dt
             x_front = vehicles.x_start + vehicles.speed * t
             lo = contact_geometry(x_front, track, vehicles, wheels, lanes)
-            predict(newmark, track, vehicles, state, work, wheels, lanes, start, end)
+            single = alone(lanes)
+            predict(newmark, track, vehicles, state, work, wheels, lanes, start, end, single)
             iterate_contact(newmark, track, vehicles, contact, state, work, wheels, lanes,
-                            start, lo, end, step)
+                            start, lo, end, step, single)
             for c in range(LANES):
                 iterations[c, step] = lanes.it[c]
-            advance(newmark, state, work, lanes, lo, start, end, step)
+            advance(newmark, state, work, lanes, lo, start, end, step, single)
             if follow:
                 for c in range(LANES):
                     if live[c]:
