@@ -22,7 +22,7 @@ import numpy as np
 import xarray as xr
 from tqdm.auto import tqdm
 
-from .models import RunModel, build, get, responses
+from .models import build, get, responses
 
 #: Environment variables that pin BLAS / OpenMP / numba to one thread per worker.
 SINGLE_THREAD_ENV = {name: "1" for name in (
@@ -41,35 +41,24 @@ class ClusterError(RuntimeError):
     """The Dask cluster cannot run the batch: no scheduler, no worker, workers lost."""
 
 
-def run_sample(model: RunModel, x: np.ndarray | None,
-               rails: Mapping[str, np.ndarray] | None) -> dict[str, np.ndarray]:
-    """One simulation (the function Dask workers run): the model's result dict.
-
-    ``model`` comes from :func:`ttbpdem.models.build`; the model it was built by
-    (``model.model_name``) runs it.
-    """
-    return get(model.model_name).simulate(model, x, rails)
+def failure_message(err: BaseException) -> str:
+    """How a failed sample is reported: ``"SimulationDiverged: ..."``."""
+    return f"{type(err).__name__}: {err}"
 
 
-def attempt_sample(model: Any, x: np.ndarray, rails: Mapping[str, np.ndarray] | None
-                   ) -> dict[str, np.ndarray] | str:
-    """Run one sample; a failure comes back as its message instead of an exception."""
-    try:
-        return run_sample(model, x, rails)
-    except Exception as err:  # noqa: BLE001 - every failure is reported by sample name
-        return f"{type(err).__name__}: {err}"
-
-
-def attempt_samples(model: Any, x: np.ndarray,
+def attempt_samples(model: Any, x: np.ndarray | None,
                     rails: Sequence[Mapping[str, np.ndarray] | None]) -> list[Any]:
-    """Run samples on one grid ``x`` together (the model's ``simulate_samples``, which
-    runs :attr:`~ttbpdem.models.TrainTrackModel.group_size` at once); each result dict,
-    or a failure's message as :func:`attempt_sample` gives it."""
+    """Run samples on one grid ``x`` together (the function Dask workers run): the
+    model's ``simulate_samples``, which runs :attr:`~ttbpdem.models.TrainTrackModel.
+    group_size` at once. Each sample's result dict, or its failure's
+    :func:`failure_message` instead of an exception. ``model`` comes from
+    :func:`ttbpdem.models.build`; the model it was built by (``model.model_name``) runs
+    it."""
     try:
         out = get(model.model_name).simulate_samples(model, x, rails)
     except Exception as err:  # noqa: BLE001 - every failure is reported by sample name
-        return [f"{type(err).__name__}: {err}"] * len(rails)
-    return [f"{type(r).__name__}: {r}" if isinstance(r, Exception) else r for r in out]
+        return [failure_message(err)] * len(rails)
+    return [failure_message(r) if isinstance(r, Exception) else r for r in out]
 
 
 def map_samples(func: Callable[..., Any], model: Any, args: Sequence[tuple[Any, ...]],
@@ -221,9 +210,10 @@ def samples_dataset(results: Sequence[Mapping[str, np.ndarray]], point: np.ndarr
 
 def sample_args(config: Mapping[str, Any], irregularities: xr.Dataset
                 ) -> tuple[np.ndarray, list[tuple[np.ndarray, dict[str, np.ndarray]]]]:
-    """The point indices of ``irregularities`` and each sample's ``(x, rails)`` arguments of
-    :func:`run_sample`, in the rails the config's model reads; a rail the file lacks (its
-    component is not in ``irregularity.components``) is zero."""
+    """The point indices of ``irregularities`` and each sample's ``(x, rails)``, in the
+    rails the config's model reads (:func:`sample_groups` makes them the arguments of
+    :func:`attempt_samples`); a rail the file lacks (its component is not in
+    ``irregularity.components``) is zero."""
     names = get(config["simulation"]["model"]).irregularities
     x = irregularities["x"].values
     point = irregularities["point"].values
@@ -248,7 +238,7 @@ def sample_groups(args: Sequence[tuple[np.ndarray, Any]], size: int
 def check_samples(keys: Sequence[Any], out: Sequence[Any], name: str = "point {}",
                   what: str = "samples") -> None:
     """Raise :class:`SampleFailure` naming every run whose result is a failure message
-    (:func:`attempt_sample`'s string).
+    (:func:`failure_message`).
 
     Parameters
     ----------

@@ -41,7 +41,7 @@ def peak_deflection(config: Mapping[str, Any], speed_kmh: float,
                     contact_table: xr.Dataset | None = None) -> np.ndarray | str:
     """Largest mid-span deflection of every span (m) on a smooth track at ``speed_kmh``
     (``contact_table`` for a model that uses one, :func:`ttbpdem.models.build`); a failed
-    run comes back as its message (:func:`ttbpdem.batch.attempt_sample`), e.g. a spatial
+    run comes back as its message (:func:`ttbpdem.batch.failure_message`), e.g. a spatial
     train above its hunting speed climbing a flange."""
     return _group_peaks(build(_with_speed(config, speed_kmh), contact_table), None, [None])[0]
 
