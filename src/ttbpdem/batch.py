@@ -13,6 +13,7 @@ from __future__ import annotations
 import logging
 import os
 import sys
+import warnings
 from collections.abc import Callable, Mapping, Sequence
 from concurrent.futures import CancelledError
 from contextlib import ExitStack
@@ -23,6 +24,7 @@ import xarray as xr
 from tqdm.auto import tqdm
 
 from .models import build, get, responses
+from .storage import FAILURE, SampleFailure
 
 #: Environment variables that pin BLAS / OpenMP / numba to one thread per worker.
 SINGLE_THREAD_ENV = {name: "1" for name in (
@@ -31,10 +33,6 @@ SINGLE_THREAD_ENV = {name: "1" for name in (
 
 #: Seconds to wait for an existing scheduler and its first worker.
 CLUSTER_TIMEOUT_S = 60.0
-
-
-class SampleFailure(RuntimeError):
-    """One or more samples of a batch failed; the message names each one and why."""
 
 
 class ClusterError(RuntimeError):
@@ -173,14 +171,26 @@ def _remote_client(stack: ExitStack, address: str, timeout: float) -> Any:
     return client
 
 
-def samples_dataset(results: Sequence[Mapping[str, np.ndarray]], point: np.ndarray,
+def samples_dataset(results: Sequence[Mapping[str, np.ndarray] | str], point: np.ndarray,
                     model_name: str) -> xr.Dataset:
     """Stack per-sample result dicts into the ``samples/*.nc`` data contract.
 
     The variables are the model's :data:`RESPONSES <ttbpdem.models>`, each with dims
-    ``(point, time, *dims)``, plus ``wheel_lift``.
+    ``(point, time, *dims)``, plus ``wheel_lift`` and ``failure`` (why a sample failed,
+    :func:`failure_message`; empty where it ran). A failed sample's result is its
+    failure message: its series are NaN and its ``wheel_lift`` -1, and the stages that
+    read the batches drop it by its ``failure``, naming it
+    (:func:`ttbpdem.stages.jobs.ran_samples`).
+
+    Raises
+    ------
+    SampleFailure
+        If every sample failed (naming each).
     """
-    first = results[0]
+    ran = [r for r in results if not isinstance(r, str)]
+    if not ran:
+        check_samples(point, results)
+    first = ran[0]
     spec = responses(model_name)
     sizes = {}
     for name, response in spec.items():
@@ -197,14 +207,23 @@ def samples_dataset(results: Sequence[Mapping[str, np.ndarray]], point: np.ndarr
     for dim, label in labels.items():
         if dim in sizes:
             coords[dim] = (dim, np.arange(1, sizes[dim] + 1), {"units": "1", "long_name": label})
+
+    def stacked(name: str, fill: float) -> np.ndarray:
+        blank = np.full_like(first[name], fill)
+        return np.stack([blank if isinstance(r, str) else r[name] for r in results])
+
     data = {}
     for name, response in spec.items():
-        data[name] = (("point", "time", *response.dims), np.stack([r[name] for r in results]),
+        data[name] = (("point", "time", *response.dims), stacked(name, np.nan),
                       {"units": response.units, "long_name": response.long_name})
     data["wheel_lift"] = (("point", "vehicle", "wheelset", "side"),
-                          np.stack([r["wheel_lift"] for r in results]).astype(np.int32),
+                          stacked("wheel_lift", -1).astype(np.int32),
                           {"units": "1", "long_name": "output steps with the wheel lifted "
-                                                       "(zero contact force)"})
+                                                       "(zero contact force; -1: the sample "
+                                                       "failed)"})
+    data[FAILURE] = ("point", np.array([r if isinstance(r, str) else "" for r in results],
+                                       dtype=object),
+                     {"long_name": "why the sample failed (empty: it ran)"})
     return xr.Dataset(data, coords=coords, attrs={"model": model_name})
 
 
@@ -235,6 +254,13 @@ def sample_groups(args: Sequence[tuple[np.ndarray, Any]], size: int
             for g in range(0, len(args), size)]
 
 
+def failed_samples(keys: Sequence[Any], out: Sequence[Any], name: str = "point {}"
+                   ) -> dict[str, str]:
+    """Each failed run's name (``name`` formatted with its key) and failure message,
+    in order, from the runs' results ``out`` (a failure is its :func:`failure_message`)."""
+    return {name.format(k): r for k, r in zip(keys, out, strict=True) if isinstance(r, str)}
+
+
 def check_samples(keys: Sequence[Any], out: Sequence[Any], name: str = "point {}",
                   what: str = "samples") -> None:
     """Raise :class:`SampleFailure` naming every run whose result is a failure message
@@ -251,7 +277,7 @@ def check_samples(keys: Sequence[Any], out: Sequence[Any], name: str = "point {}
     what : str
         What the runs are, in the message's count (``"2 of 400 samples failed"``).
     """
-    failed = {name.format(k): r for k, r in zip(keys, out, strict=True) if isinstance(r, str)}
+    failed = failed_samples(keys, out, name)
     if failed:
         lines = "\n".join(f"  {k}: {msg}" for k, msg in failed.items())
         raise SampleFailure(f"{len(failed)} of {len(out)} {what} failed:\n{lines}")
@@ -265,11 +291,16 @@ def simulate_batch(config: Mapping[str, Any], irregularities: xr.Dataset, thread
     from the config when None). A rail irregularity the model reads but the file lacks
     (its component is not in ``irregularity.components``) is zero.
 
+    With ``simulation.on_failure: record`` a failed sample is kept, by its failure
+    message (:func:`samples_dataset`: the stages that read the batch drop it and name
+    it) and logged; with ``stop`` (the default) the batch stops.
+
     Raises
     ------
     SampleFailure
-        If any sample diverged or failed, naming each by its point index; no partial
-        result is returned, so no failed sample can turn into NaNs downstream.
+        If a sample diverged or failed (with ``record``: if every sample did), naming
+        each by its point index; no partial result is returned, so no failed sample can
+        turn into NaNs downstream.
     """
     model = build(config, contact_table)
     point, args = sample_args(config, irregularities)
@@ -279,7 +310,11 @@ def simulate_batch(config: Mapping[str, Any], irregularities: xr.Dataset, thread
                                            desc=f"points {point[0]}-{point[-1]}",
                                            dashboard=config["dask"]["dashboard"])
            for result in group]
-    check_samples(point, out)
+    if config["simulation"]["on_failure"] == "stop":
+        check_samples(point, out)
+    for sample, message in failed_samples(point, out).items():
+        warnings.warn(f"{sample} failed, recorded in the batch (simulation.on_failure: "
+                      f"record): {message}", stacklevel=2)
     return samples_dataset(out, point, config["simulation"]["model"])
 
 

@@ -215,7 +215,7 @@ def extreme_distribution(peaks: ArrayLike, probability: ArrayLike, *, n_cells: i
 
 def reliability_response(pdem_samples: ArrayLike, probability: ArrayLike,
                          mcm_samples: ArrayLike, limits: list[Limit], *, name: str,
-                         units: str, long_name: str, n_cells: int = 200,
+                         units: str, long_name: str, mcm_failed: int = 0, n_cells: int = 200,
                          grid_margin: float = 0.1, limiter: Limiter = "superbee",
                          cfl: float = 0.9, confidence: float = CONFIDENCE,
                          config: Mapping[str, Any] | None = None) -> xr.Dataset:
@@ -233,6 +233,9 @@ def reliability_response(pdem_samples: ArrayLike, probability: ArrayLike,
         At least one.
     name, units, long_name : str
         The response's name, UDUNITS unit and description.
+    mcm_failed : int
+        MCM samples whose simulation failed (``simulation.on_failure: record``), not in
+        ``mcm_samples``: ``mcm_upper_with_failed`` counts each beyond every limit.
     n_cells, grid_margin, limiter, cfl
         The extreme-value grid and scheme (``pdem.extreme_cells``, ``pdem.grid_margin``,
         ``pdem.limiter``, ``pdem.cfl``), see :func:`extreme_distribution`.
@@ -247,7 +250,9 @@ def reliability_response(pdem_samples: ArrayLike, probability: ArrayLike,
         On ``limit``: ``limit_value`` (unit of the response), ``kind``, ``description``;
         ``failure_probability_pdem`` (``p_Z`` beyond the limit), ``_points`` (weighted
         count of the points' extremes) and ``_mcm`` (``k / n``), ``mcm_failures`` (``k``),
-        ``mcm_lower``, ``mcm_upper`` (Clopper-Pearson); ``extreme_mass``, ``extreme_mean``,
+        ``mcm_lower``, ``mcm_upper`` (Clopper-Pearson) and ``mcm_upper_with_failed`` (the
+        upper end with the ``mcm_failed`` samples beyond the limit, of ``n + mcm_failed``:
+        a bound whatever they would have given); ``extreme_mass``, ``extreme_mean``,
         ``extreme_std`` of ``p_Z`` and ``point_mean``, ``point_std``, the points' weighted
         moments of ``Z`` (the scheme's diffusion shows as their difference). On
         ``(limit, cell)``: ``extreme_pdf`` and its grid ``extreme``.
@@ -259,8 +264,10 @@ def reliability_response(pdem_samples: ArrayLike, probability: ArrayLike,
     prob = _as_probability(probability, xp.shape[0])
     n_mcm = xm.shape[0]
     rows: dict[str, list[Any]] = {key: [] for key in (
-        "grid", "pdf", "pdem", "points", "k", "lower", "upper", "mass", "mean", "std",
-        "pmean", "pstd")}
+        "grid", "pdf", "pdem", "points", "k", "lower", "upper", "upper_failed", "mass",
+        "mean", "std", "pmean", "pstd")}
+    if mcm_failed < 0:
+        raise ValueError(f"mcm_failed must be >= 0, got {mcm_failed}")
     for lim in limits:
         zp, zm = peak_values(xp, lim.kind), peak_values(xm, lim.kind)
         grid, pdf = extreme_distribution(zp, prob, n_cells=n_cells, grid_margin=grid_margin,
@@ -269,8 +276,10 @@ def reliability_response(pdem_samples: ArrayLike, probability: ArrayLike,
         mass, mean, std = density_moments(pdf, grid)
         pmean, pstd = weighted_moments(zp, prob)
         lower, upper = binomial_interval(k, n_mcm, confidence)
+        upper_failed = binomial_interval(k + mcm_failed, n_mcm + mcm_failed, confidence)[1]
         for key, value in (("grid", grid), ("pdf", pdf), ("k", k), ("lower", lower),
-                           ("upper", upper), ("mass", mass), ("mean", mean), ("std", std),
+                           ("upper", upper), ("upper_failed", upper_failed), ("mass", mass),
+                           ("mean", mean), ("std", std),
                            ("pmean", pmean), ("pstd", pstd),
                            ("pdem", density_exceedance(pdf, grid, lim.value, lim.kind)),
                            ("points", sample_exceedance(zp, prob, lim.value, lim.kind))):
@@ -301,6 +310,9 @@ def reliability_response(pdem_samples: ArrayLike, probability: ArrayLike,
                                    "interval of the MCM failure probability"),
             "mcm_upper": per_limit("upper", "1", f"upper end of the {level} Clopper-Pearson "
                                    "interval of the MCM failure probability"),
+            "mcm_upper_with_failed": per_limit(
+                "upper_failed", "1", f"upper end of the {level} Clopper-Pearson interval "
+                "with the failed MCM samples counted beyond the limit"),
             "extreme_mass": per_limit("mass", "1", f"integral of the PDEM density of the "
                                       f"{extremes}"),
             "extreme_mean": per_limit("mean", units, f"mean of the PDEM density of the "
@@ -322,6 +334,7 @@ def reliability_response(pdem_samples: ArrayLike, probability: ArrayLike,
         },
     )
     ds.attrs.update({"response": name, "n_points": xp.shape[0], "n_samples": n_mcm,
+                     "n_failed": mcm_failed,
                      "confidence": confidence, "interval": "clopper-pearson",
                      "peaks": "; ".join(f"{lim.name}: {peak_label(name, lim.kind)}"
                                         for lim in limits)})
@@ -342,12 +355,13 @@ def to_frame(details: Mapping[str, xr.Dataset]) -> pd.DataFrame:
         Columns ``response``, ``limit``, ``description``, ``kind``, ``limit_value``,
         ``units``, ``failure_probability_pdem``, ``failure_probability_points``,
         ``failure_probability_mcm``, ``mcm_failures``, ``mcm_lower``, ``mcm_upper``,
-        ``n_points``, ``n_samples``.
+        ``mcm_upper_with_failed``, ``n_points``, ``n_samples``, ``n_failed`` (MCM
+        samples whose simulation failed, not in ``n_samples``).
     """
     columns = ["response", "limit", "description", "kind", "limit_value", "units",
                "failure_probability_pdem", "failure_probability_points",
                "failure_probability_mcm", "mcm_failures", "mcm_lower", "mcm_upper",
-               "n_points", "n_samples"]
+               "mcm_upper_with_failed", "n_points", "n_samples", "n_failed"]
     rows = []
     for response, ds in details.items():
         for i, limit in enumerate(ds["limit"].values):
@@ -355,6 +369,7 @@ def to_frame(details: Mapping[str, xr.Dataset]) -> pd.DataFrame:
                 "response": response, "limit": str(limit),
                 "units": ds["limit_value"].attrs["units"],
                 "n_points": ds.attrs["n_points"], "n_samples": ds.attrs["n_samples"],
+                "n_failed": ds.attrs["n_failed"],
                 **{key: ds[key].values[i].item() for key in columns
                    if key in ds.data_vars}})
     return pd.DataFrame(rows, columns=columns)

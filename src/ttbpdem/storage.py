@@ -152,6 +152,24 @@ class BatchMismatchError(ValueError):
     """Batch files whose points do not tile their sample set; the message names them."""
 
 
+class SampleFailure(RuntimeError):
+    """One or more samples failed in their simulation; the message names each one and why."""
+
+
+#: The batch files' variable that says why a sample failed (``""``: it ran), with
+#: ``simulation.on_failure: record`` (:func:`ttbpdem.batch.samples_dataset`).
+FAILURE = "failure"
+
+
+def _with_failure(ds: xr.Dataset) -> xr.Dataset:
+    """A batch file's dataset with its :data:`FAILURE` variable (all ran where it has
+    none: a file written before the variable was)."""
+    if FAILURE in ds:
+        return ds
+    return ds.assign({FAILURE: ("point", np.full(ds.sizes["point"], "", dtype=object),
+                                {"long_name": "why the sample failed (empty: it ran)"})})
+
+
 def write_csv(frame: pd.DataFrame, path: str | os.PathLike[str],
               comments: Mapping[str, Any] | None = None) -> Path:
     """Write ``frame`` to CSV at ``path`` atomically, ``comments`` (the provenance) as
@@ -337,7 +355,8 @@ def open_batches(paths: Sequence[str | os.PathLike[str]], n_points: int | None =
     n_points : int, optional
         The size of the sample set, checked against the points the files hold.
     select : callable, optional
-        Applied to the files' lazily opened concatenation before it is loaded, so that only
+        Applied to the files' lazily opened concatenation (with its :data:`FAILURE`
+        variable, all empty where a file has none) before it is loaded, so that only
         what it keeps is held in memory (e.g. :func:`ttbpdem.stages.jobs.response_subset`):
         a run's batches hold every output variable of every vehicle and wheel, which for
         the paper's 9999 samples is many times the memory of the series a stage reads.
@@ -362,6 +381,7 @@ def open_batches(paths: Sequence[str | os.PathLike[str]], n_points: int | None =
             compat="override",
             join="override",
             engine=ENGINE,
+            preprocess=_with_failure,
         ) as ds:
             return (ds if select is None else select(ds)).load()
     except (OSError, RuntimeError, AttributeError) as err:

@@ -20,7 +20,13 @@ import pandas as pd
 import xarray as xr
 
 from ttbpdem import layout
-from ttbpdem.batch import attempt_sample, map_samples, sample_args, samples_dataset
+from ttbpdem.batch import (
+    attempt_samples,
+    map_samples,
+    sample_args,
+    sample_groups,
+    samples_dataset,
+)
 from ttbpdem.config import load_config
 from ttbpdem.contact.table import contact_table
 from ttbpdem.models import build
@@ -90,7 +96,9 @@ def main(n_samples: int = 60) -> None:
             samples.append({"pair": name, "samples": 0, "failed": n_samples, "why": str(err)})
         else:
             point, args = sample_args(cfg, irr)
-            out = map_samples(attempt_sample, model, args, threads=2)
+            out = [r for group in map_samples(attempt_samples, model,
+                                              sample_groups(args, 1), threads=2)
+                   for r in group]
             failed = [p for p, r in zip(point, out, strict=True) if isinstance(r, str)]
             good = [r for r in out if not isinstance(r, str)]
             why = "; ".join(sorted({out[p].split(" at step")[0] for p in failed}))

@@ -14,10 +14,19 @@ from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
+import numpy as np
 import pandas as pd
 import xarray as xr
 
-from ..storage import open_batches, read_attributes, read_dataset, write_csv, write_dataset
+from ..storage import (
+    FAILURE,
+    SampleFailure,
+    open_batches,
+    read_attributes,
+    read_dataset,
+    write_csv,
+    write_dataset,
+)
 
 
 def input_paths(value: str | Iterable[str]) -> list[str]:
@@ -97,7 +106,9 @@ def sample_batches(config: Mapping[str, Any], sampleset: str, paths: Sequence[st
                    responses: Iterable[str] | None = None) -> xr.Dataset:
     """The batch files ``paths`` of sample set ``sampleset``, checked to tile its
     configured size (:func:`ttbpdem.storage.open_batches`): ``points.n_points`` for
-    ``pdem``, ``points.mcm.n_samples`` for ``mcm``.
+    ``pdem``, ``points.mcm.n_samples`` for ``mcm``; of those, the samples that ran
+    (:func:`ran_samples`: failed MCM samples dropped and named in the attributes, a
+    failed PDEM point an error).
 
     Only what the configured ``responses`` (default: all of ``config["responses"]``)
     read is loaded (:func:`response_subset`): the batches of the paper's 9999 MCM
@@ -107,8 +118,55 @@ def sample_batches(config: Mapping[str, Any], sampleset: str, paths: Sequence[st
     n = sec["n_points"] if sampleset == "pdem" else sec["mcm"]["n_samples"]
     names = config["responses"] if responses is None else responses
     specs = [config["responses"][name] for name in names]
-    return open_batches(paths, n_points=int(n),
-                        select=lambda samples: response_subset(samples, specs))
+    samples = open_batches(paths, n_points=int(n), select=lambda samples: response_subset(
+        samples, specs).assign({FAILURE: samples[FAILURE]}))
+    return ran_samples(samples, sampleset)
+
+
+#: The attributes in which :func:`ran_samples` names the failed samples it dropped.
+FAILED_ATTRS = ("n_failed", "failed_points", "failures")
+
+
+def ran_samples(samples: xr.Dataset, sampleset: str) -> xr.Dataset:
+    """The samples of a sample set that ran, without its ``failure`` variable.
+
+    A batch written with ``simulation.on_failure: record`` names its failed samples in
+    its ``failure`` variable (:func:`ttbpdem.batch.samples_dataset`). Failed MCM samples
+    are dropped, and the result's attributes name them (:data:`FAILED_ATTRS`):
+    ``n_failed``, ``failed_points`` (their indices) and ``failures`` (a line ``point N:
+    why`` each); the stages carry them into their outputs (:func:`failed_attrs`). PDEM
+    needs every representative point: their probabilities partition the random space,
+    and a point left out would take its share with it.
+
+    Raises
+    ------
+    SampleFailure
+        If a ``pdem`` point failed, naming each and why.
+    """
+    failure = samples[FAILURE].values.astype(str)
+    kept = samples.drop_vars(FAILURE)
+    failed = failure != ""
+    kept.attrs["n_failed"] = int(failed.sum())
+    if not failed.any():
+        return kept
+    points = kept["point"].values[failed]
+    lines = [f"point {p}: {why}" for p, why in zip(points, failure[failed], strict=True)]
+    if sampleset == "pdem":
+        raise SampleFailure(
+            f"{len(lines)} of {failure.size} representative points failed in their "
+            f"simulation, recorded in their batches (simulation.on_failure: record); PDEM "
+            f"needs every point (their probabilities partition the random space): rerun "
+            f"them (a shorter simulation.dt) or take another point set:\n  "
+            + "\n  ".join(lines))
+    kept = kept.isel(point=~failed)
+    kept.attrs.update(failed_points=points.astype(np.int64), failures="\n".join(lines))
+    return kept
+
+
+def failed_attrs(samples: xr.Dataset) -> dict[str, Any]:
+    """The attributes of :func:`ran_samples` that name the failed samples, to carry
+    into a stage's output (``n_failed`` 0 where none failed)."""
+    return {"n_failed": 0, **{k: samples.attrs[k] for k in FAILED_ATTRS if k in samples.attrs}}
 
 
 def select_response(samples: xr.Dataset, spec: Mapping[str, Any]) -> xr.DataArray:

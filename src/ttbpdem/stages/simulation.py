@@ -87,7 +87,8 @@ def deterministic(config: Mapping[str, Any], contact_table: xr.Dataset | None = 
     name = config["simulation"]["model"]
     kind = get(name)
     model = kind.build(config, contact_table)
-    ds = samples_dataset([kind.simulate(model, None, None)], np.array([0]), name).isel(point=0)
+    ds = samples_dataset([kind.simulate(model, None, None)], np.array([0]), name)
+    ds = ds.isel(point=0).drop_vars("failure")
     static = static_peak_deflection(config, model=model)
     ds["static_deflection"] = ("span", static, {
         "units": "m", "long_name": "largest static mid-span deflection under the train"})

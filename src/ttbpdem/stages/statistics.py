@@ -14,7 +14,14 @@ import numpy as np
 import xarray as xr
 
 from ..storage import annotate, read_dataset
-from .jobs import SELECTED_DIMS, Job, batch_wall_time, sample_batches, select_response
+from .jobs import (
+    SELECTED_DIMS,
+    Job,
+    batch_wall_time,
+    failed_attrs,
+    sample_batches,
+    select_response,
+)
 
 
 def _describe_selection(spec: Mapping[str, Any], long_name: str) -> str:
@@ -41,7 +48,9 @@ def pdem_stage(config: Mapping[str, Any], name: str, samples: xr.Dataset,
 
 def mcm_stage(config: Mapping[str, Any], name: str, samples: xr.Dataset,
               simulation_wall_time: float) -> xr.Dataset:
-    """Stage ``mcm``: mean, std, KDE density and peak distribution of response ``name``."""
+    """Stage ``mcm``: mean, std, KDE density and peak distribution of response ``name``,
+    over the samples that ran (the failed ones named in the attributes ``n_failed``,
+    ``failed_points``, ``failures``: :func:`~ttbpdem.stages.jobs.ran_samples`)."""
     from ..mcm import mcm_response
 
     spec = config["responses"][name]
@@ -54,6 +63,7 @@ def mcm_stage(config: Mapping[str, Any], name: str, samples: xr.Dataset,
                       extreme_cells=config["pdem"]["extreme_cells"],
                       bandwidth=config["mcm"]["kde_bandwidth"], peak=spec["peak"],
                       config=config["mcm"])
+    ds.attrs.update(failed_attrs(samples))
     ds.attrs["simulation_wall_time_s"] = simulation_wall_time
     ds.attrs["wall_time_s"] = simulation_wall_time + time.perf_counter() - start
     return ds
@@ -66,8 +76,8 @@ def compare_stage(config: Mapping[str, Any], pdem_ds: Mapping[str, xr.Dataset],
     Returns
     -------
     summary : Dataset
-        The scalar metrics (relative deviations, L1 distances, wall times, speed-up)
-        stacked on ``response``.
+        The scalar metrics (relative deviations, L1 distances, wall times, speed-up,
+        the MCM samples that failed) stacked on ``response``.
     details : dict of Dataset
         The full comparison of each response (per time), in its own units:
         written as one netCDF group per response.
@@ -76,6 +86,10 @@ def compare_stage(config: Mapping[str, Any], pdem_ds: Mapping[str, xr.Dataset],
 
     details = {n: compare(pdem_ds[n], mcm_ds[n], config=config["responses"])
                for n in config["responses"]}
+    for n, ds in details.items():
+        ds["mcm_failed_samples"] = ((), int(mcm_ds[n].attrs.get("n_failed", 0)), {
+            "units": "1", "long_name": "MCM samples whose simulation failed, left out of "
+            "its statistics (simulation.on_failure: record; named in mcm/RESPONSE.nc)"})
     scalars = [str(v) for v, da in next(iter(details.values())).data_vars.items()
                if da.ndim == 0]
     summary = xr.concat([d[scalars] for d in details.values()], dim="response",
@@ -113,6 +127,7 @@ def reliability_stage(config: Mapping[str, Any], pdem_samples: xr.Dataset,
         probability = point_ds["probability"].sel(point=da["point"]).values
         details[name] = reliability_response(
             da.values, probability, select_response(mcm_samples, spec).values, limits,
+            mcm_failed=failed_attrs(mcm_samples)["n_failed"],
             name=name, units=da.attrs["units"],
             long_name=_describe_selection(spec, da.attrs["long_name"]),
             n_cells=sec["extreme_cells"], grid_margin=sec["grid_margin"],
