@@ -61,7 +61,7 @@ def run(src: Path, config: str, samples: int, out: Path) -> dict[str, np.ndarray
            "OPENBLAS_NUM_THREADS": "1", "NUMBA_NUM_THREADS": "1"}
     subprocess.run([sys.executable, "-c", RUNNER, config, str(samples), str(out)],
                    check=True, env=env, cwd=ROOT)
-    with np.load(out) as data:
+    with np.load(out, allow_pickle=True) as data:     # the failure variable: strings
         return dict(data)
 
 

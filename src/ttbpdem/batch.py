@@ -1,7 +1,7 @@
 """Run a batch of deterministic simulations, one per sample, spread over Dask workers.
 
 A batch is one Snakemake job. Inside it, the samples go, in groups of the model's
-``group_size`` (the planar model runs four in one time loop), to a Dask ``LocalCluster``
+``group_size`` (both models run four in one time loop), to a Dask ``LocalCluster``
 of single-threaded worker processes (or to an existing scheduler whose address
 the config gives); ``threads == 1`` runs them serially in-process. Results are
 gathered and written by the main process only, and do not depend on the batch

@@ -24,7 +24,7 @@ import scipy.sparse as sp
 from .jit import kernel
 
 __all__ = ["Assembler", "LANES", "backward_solve", "backward_solve_lanes",
-           "backward_solve_reassociated", "csr", "element_compliance", "envelope_factor",
+           "csr", "element_compliance", "envelope_factor",
            "envelope_solve", "forward_solve", "forward_solve_lanes", "hold_at_rest", "kernel",
            "newmark_advance", "newmark_operands", "newmark_rhs", "newmark_rhs_lanes",
            "union_csr"]
@@ -100,15 +100,6 @@ def backward_solve(up_ptr: np.ndarray, up_val: np.ndarray, inv_diag: np.ndarray,
         for k in range(row.size - 1, -1, -1):
             s -= row[k] * known[k]
         b[i] = s * inv_diag[i]
-
-
-#: :func:`backward_solve` with its dot products reassociated (``fastmath``'s ``reassoc``:
-#: vectorised), about a fifth faster on the spatial paper case; the rounding differs, so
-#: only ``simulation.solver: fast`` uses it. Not cached itself: the cache key is the
-#: function's source, the same as ``backward_solve``'s, and its cached callers keep its
-#: code.
-backward_solve_reassociated = numba.njit(error_model="numpy", fastmath={"reassoc"})(
-    backward_solve.py_func)
 
 
 @kernel

@@ -32,7 +32,7 @@ from ttbpdem.models import RunModel
 from ttbpdem.models import front_positions as check_front
 from ttbpdem.vehicle import VehicleMatrices, static_wheelset_loads
 
-__all__ = ["EnvelopeFactor", "run_settings", "vehicle_arrays", "newmark_factors",
+__all__ = ["EnvelopeFactor", "alone", "run_settings", "vehicle_arrays", "newmark_factors",
            "vehicle_rhs", "vehicle_solve", "static_response"]
 
 
@@ -144,6 +144,20 @@ def vehicle_rhs(mass: np.ndarray, damping: np.ndarray, gravity: np.ndarray, z: n
             s += mass[i, j] * (a0 * z[j] + a2 * zd[j] + za[j])
             s += damping[i, j] * (a1 * z[j] + zd[j])
         out[i] = s
+
+
+@kernel
+def alone(live: np.ndarray) -> bool:
+    """Whether lane 0 is the only one of a time loop's lanes ``live`` (bool) that runs (a
+    run on its own): the solves then take the single kernels of :mod:`ttbpdem.linalg` on
+    its column, which cost less than the lane kernels on all (the same operations on it
+    in the same order: the same bits)."""
+    if not live[0]:
+        return False
+    for c in range(1, live.size):
+        if live[c]:
+            return False
+    return True
 
 
 @kernel

@@ -42,7 +42,7 @@ from ttbpdem.contact.hertz import normal_force
 from ttbpdem.contact.kernels import interp_uniform
 from ttbpdem.linalg import LANES, kernel
 
-from ..common import EnvelopeFactor, vehicle_rhs, vehicle_solve
+from ..common import EnvelopeFactor, alone, vehicle_rhs, vehicle_solve
 from .contact import contact_newton, rigid_increment, tridiagonal_row
 from .rail import follow_rail, locate_wheels
 from .structures import Contact, Lanes, Newmark, Outputs, State, Track, Vehicles, Wheels, Work
@@ -134,19 +134,6 @@ def retire(state: State, work: Work, lanes: Lanes, lane: int, status: int, step:
 
 
 @kernel
-def alone(lanes: Lanes) -> bool:
-    """Whether lane 0 is the only live one (a run on its own): the solves then take the
-    single kernels on its column, which cost less than the lane kernels on all four
-    (the same operations on it in the same order: the same bits)."""
-    if not lanes.live[0]:
-        return False
-    for c in range(1, LANES):
-        if lanes.live[c]:
-            return False
-    return True
-
-
-@kernel
 def solve_lanes(e: EnvelopeFactor, b: np.ndarray, start: int, lo: int, end: int,
                 single: bool) -> None:
     """The forward substitution of the rows ``lo`` to ``end - 1`` of every lane of ``b``
@@ -176,7 +163,7 @@ def predict(newmark: Newmark, track: Track, vehicles: Vehicles, state: State, wo
     wheelset up), times its effective inverse
     (:func:`~ttbpdem.models.common.vehicle_solve`). The structure's rows ``start`` to
     ``end - 1``; those below are zero in ``work.rhs``, those from ``end`` on too.
-    ``single``: lane 0 runs alone (:func:`alone`).
+    ``single``: lane 0 runs alone (:func:`~ttbpdem.models.common.alone`).
     """
     e, rhs, z_new, vrhs = newmark.effective, work.rhs, work.z_new, work.vrhs
     element_dofs, elem, shape, live = track.element_dofs, wheels.elem, wheels.shape, lanes.live
@@ -216,7 +203,8 @@ def structure_correction(e: EnvelopeFactor, element_dofs: np.ndarray, work: Work
     to ``end - 1``, and summed in its ``corr_sum`` (its ``lanes.it[c]``-th correction;
     the rows below, behind the train, are completed once per step from it:
     :func:`advance`). The other lanes' columns are solved as zeros and left alone; the
-    rows below ``start`` are not read. ``single``: lane 0 runs alone (:func:`alone`)."""
+    rows below ``start`` are not read. ``single``: lane 0 runs alone
+    (:func:`~ttbpdem.models.common.alone`)."""
     corr, corr_sum, u_new, structure, it = (work.corr, work.corr_sum, work.u_new,
                                             lanes.structure, lanes.it)
     elem, shape, d_s = wheels.elem, wheels.shape, wheels.d_s
@@ -478,7 +466,7 @@ def time_loop(newmark: Newmark, track: Track, vehicles: Vehicles, contact: Conta
             t = step * dt
             x_front = vehicles.x_start + vehicles.speed * t
             lo = contact_geometry(x_front, track, vehicles, wheels, lanes)
-            single = alone(lanes)
+            single = alone(lanes.live)
             predict(newmark, track, vehicles, state, work, wheels, lanes, start, end, single)
             iterate_contact(newmark, track, vehicles, contact, state, work, wheels, lanes,
                             start, lo, end, step, single)

@@ -21,12 +21,14 @@ module each:
 * :mod:`~ttbpdem.models.spatial.structures`: the typed structures the kernels take.
 * :mod:`~ttbpdem.models.spatial.loop`: the average-acceleration Newmark time loop with
   the contact iteration (Aitken-relaxed wheelset Newtons, local rail updates, one exact
-  solve a step).
+  solve a step), for up to :data:`~ttbpdem.linalg.LANES` samples in lockstep that share
+  the structure's solves (each sample's results the same bits as alone).
 * :mod:`~ttbpdem.models.spatial.responses`: :data:`RESPONSES`, their arrays and their
   recording.
 * :mod:`~ttbpdem.models.spatial.static`: the static equilibrium a run starts from and
   the static deflection of a speed sweep.
-* :mod:`~ttbpdem.models.spatial.simulation`: one run over a sample's irregularities.
+* :mod:`~ttbpdem.models.spatial.simulation`: the runs over the samples' irregularities
+  (:func:`simulate`, :func:`simulate_samples`: groups of ``LANES`` in one loop).
 
 References
 ----------
@@ -39,7 +41,7 @@ fluid-structure interaction solvers with dynamic relaxation, Comput. Mech. 43, 6
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -48,13 +50,14 @@ import xarray as xr
 from ttbpdem.bridge import girder_model
 from ttbpdem.bridge3d import check_parameters, deck_named_modes
 from ttbpdem.contact.table import check_section
+from ttbpdem.linalg import LANES
 from ttbpdem.models import TrainTrackModel, collect, simulation_settings
 from ttbpdem.track import bridge_track_mass, section_stack
 from ttbpdem.vehicle import train_vehicles
 
 from .assembly import Model, build_model
 from .responses import RESPONSES
-from .simulation import IRREGULARITIES, run, simulate
+from .simulation import IRREGULARITIES, run, run_lanes, simulate, simulate_samples
 from .static import static_equilibrium, static_response
 from .table import TABLE_FIELDS, table_arrays
 
@@ -62,8 +65,8 @@ if TYPE_CHECKING:
     from ttbpdem.modes import Modes
 
 __all__ = ["IRREGULARITIES", "MODEL", "RESPONSES", "TABLE_FIELDS", "USES_CONTACT_TABLE",
-           "Model", "SpatialModel", "build_model", "check_config", "run", "simulate",
-           "static_equilibrium", "static_response", "table_arrays"]
+           "Model", "SpatialModel", "build_model", "check_config", "run", "run_lanes", "simulate",
+           "simulate_samples", "static_equilibrium", "static_response", "table_arrays"]
 
 #: The contact geometry comes from the contact table (``build_model``'s second argument).
 USES_CONTACT_TABLE = True
@@ -114,6 +117,7 @@ class SpatialModel(TrainTrackModel):
     responses = RESPONSES
     irregularities = IRREGULARITIES
     uses_contact_table = USES_CONTACT_TABLE
+    group_size = LANES
 
     def check_config(self, config: Mapping[str, Any]) -> list[str]:
         return check_config(config)
@@ -125,6 +129,11 @@ class SpatialModel(TrainTrackModel):
     def simulate(self, model: Model, x: np.ndarray | None,
                  rails: Mapping[str, np.ndarray] | None) -> dict[str, np.ndarray]:
         return simulate(model, x, rails)
+
+    def simulate_samples(self, model: Model, x: np.ndarray | None,
+                         rails: Sequence[Mapping[str, np.ndarray] | None]
+                         ) -> list[dict[str, np.ndarray] | Exception]:
+        return simulate_samples(model, x, rails)
 
     def static_response(self, model: Model, front_positions: np.ndarray
                         ) -> dict[str, np.ndarray]:

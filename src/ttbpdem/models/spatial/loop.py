@@ -1,27 +1,38 @@
-"""The spatial model's time loop: average-acceleration Newmark with the contact iteration.
+"""The spatial model's time loop: average-acceleration Newmark with the contact iteration,
+for up to :data:`~ttbpdem.linalg.LANES` samples at once.
 
-The track factorisation and the vehicles' effective inverses are computed once
-(:mod:`ttbpdem.models.spatial.assembly`). In a step (:func:`time_loop`), the wheelsets
-are placed on the rails and the irregularities (:func:`locate_train`); track and
-vehicles are solved with the previous step's contact forces (:func:`predict_track`,
-:func:`predict_vehicles`); then the contact forces are iterated
-(:func:`contact_iteration`): those of each wheelset's contact points (tread, and
-flange where the table has a flange region, of both wheels) by a Newton with the exact
-point compliances along their contact directions (:func:`point_compliance`: wheelset,
-from the vehicle's inverse; rail, from the inverse of the effective track matrix at the
-contact element), each iteration's update relaxed by Aitken's factor (:func:`aitken`)
-and followed by a solve of the track (from the lowest rail row under the train:
-:func:`local_rail_update`, exact once converged: :func:`exact_rail_update`) and the
-vehicles (:func:`vehicle_update`) with the force increments, until every contact's
-normal and creep forces change by less than ``contact_tolerance`` times the largest
-static wheel load (:func:`contact_states`). The step ends with the Newmark update
-(:func:`advance`) and, in an output step, the responses
-(:func:`ttbpdem.models.spatial.responses.record`). A flange impact within one step (a
-wheelset hitting its flange at 0.2 m/s loads it with about 300 kN in 4 ms) converges
-only with a shorter ``simulation.dt``; the error says so.
+The samples run in lockstep, each a lane: the train is at the same place in every lane,
+so the rows a step solves are the same, and the track-bridge vectors of all lanes are
+the columns of one :class:`~ttbpdem.models.spatial.structures.Block`, which the
+structure's solves take in one pass of the lane kernels of :mod:`ttbpdem.linalg` over
+the factor (a lane's :class:`~ttbpdem.models.spatial.structures.Motion` views its
+column). The track factorisation and the vehicles' effective inverses are computed once
+(:mod:`ttbpdem.models.spatial.assembly`). In a step (:func:`time_loop`), each lane's
+wheelsets are placed on the rails and its irregularities (:func:`locate_train`); track
+and vehicles are solved with the previous step's contact forces (:func:`predict_track`,
+:func:`predict_vehicles`); then each lane's contact forces are iterated
+(:func:`iterate_contact`, :func:`contact_round`): those of each wheelset's contact
+points (tread, and flange where the table has a flange region, of both wheels) by a
+Newton with the exact point compliances along their contact directions
+(:func:`point_compliance`: wheelset, from the vehicle's inverse; rail, from the inverse
+of the effective track matrix at the contact element), each iteration's update relaxed
+by Aitken's factor (:func:`aitken`) and followed by a local solve of the track
+(:func:`local_rail_update`) and the vehicles (:func:`vehicle_update`) with the force
+increments, until every contact's normal and creep forces change by less than
+``contact_tolerance`` times the largest static wheel load (:func:`contact_states`);
+converged on the local updates, the lanes' rows from the lowest rail row under the
+train on are solved exactly for them, all lanes in one solve
+(:func:`exact_rail_update`), and the forces checked again. The step ends with the
+Newmark update (:func:`advance`) and, in an output step, the responses
+(:func:`ttbpdem.models.spatial.responses.record`). A lane's operations are those of its
+run alone, in the same order, so its results do not depend on the lanes beside it; a
+lane that fails ends (:func:`retire`) and the others go on; a run on its own takes the
+single kernels on its column (:func:`~ttbpdem.models.common.alone`). A flange impact
+within one step (a wheelset hitting its flange at 0.2 m/s loads it with about 300 kN in
+4 ms) converges only with a shorter ``simulation.dt``; the error says so.
 
 In step ``s`` the structure's DOFs from ``run.active_end[s]`` on (non-decreasing) are
-held at rest (:func:`ttbpdem.models.active_rows`): they are zero in ``motion.u`` and
+held at rest (:func:`ttbpdem.models.active_rows`): they are zero in ``block.u`` and
 solved for from the step they enter the range on; so are those below
 ``run.active_start[s]`` (non-decreasing; zero but with ``simulation.solver: fast``,
 :func:`ttbpdem.models.rest_behind`), zeroed in the step they leave the range
@@ -48,16 +59,19 @@ from ttbpdem.contact.kernels import (
 )
 from ttbpdem.jit import kernel
 from ttbpdem.linalg import (
+    LANES,
     backward_solve,
-    backward_solve_reassociated,
+    backward_solve_lanes,
     forward_solve,
+    forward_solve_lanes,
     hold_at_rest,
     newmark_advance,
     newmark_operands,
     newmark_rhs,
+    newmark_rhs_lanes,
 )
 
-from ..common import vehicle_rhs, vehicle_solve
+from ..common import alone, vehicle_rhs, vehicle_solve
 from .contact import (
     carrier,
     contact_newton,
@@ -67,11 +81,13 @@ from .contact import (
     wheel_state,
 )
 from .rails import pair_index, rail_at_wheel, spread
-from .responses import Responses, record
+from .responses import record
 from .structures import (
+    Block,
     Contact,
     Diagnostics,
     Excitation,
+    Lanes,
     Motion,
     Points,
     Rails,
@@ -86,11 +102,18 @@ from .structures import (
 )
 from .table import WheelState
 
-__all__ = ["advance", "aitken", "back_substitute", "contact_iteration", "contact_loads",
-           "contact_states", "exact_rail_update", "hold_behind", "local_rail_update",
-           "locate_train", "point_compliance", "point_compliance_factored", "predict_track",
-           "predict_vehicles", "rail_load_increments", "relax", "SETTLED", "time_loop",
-           "vehicle_update"]
+__all__ = ["advance", "aitken", "back_substitute", "contact_loads", "contact_round",
+           "contact_states", "exact_rail_update", "first_live", "forward_substitute",
+           "hold_behind", "iterate_contact", "local_rail_update", "locate_train",
+           "point_compliance", "point_compliance_factored", "predict_track",
+           "predict_vehicles", "rail_load_increments", "relax", "retire", "SETTLED",
+           "time_loop", "vehicle_update", "DONE", "NOT_CONVERGED", "NOT_FINITE",
+           "OFF_TABLE", "EXACT_DUE"]
+
+#: Status of a lane's contact round (:func:`contact_round`) and of a lane's end
+#: (``Lanes.status``): converged, not converged, non-finite state, a wheel off the
+#: contact table; and converged on the local rail updates, the exact update due.
+DONE, NOT_CONVERGED, NOT_FINITE, OFF_TABLE, EXACT_DUE = 0, 1, 2, 3, 4
 
 
 @kernel
@@ -125,48 +148,92 @@ def locate_train(run: Run, rails: Rails, excitation: Excitation, step: int,
 
 
 @kernel
-def hold_behind(motion: Motion, work: Work, start: int, stop: int) -> None:
-    """The DOFs ``start`` to ``stop - 1``, which leave the active rows, held at rest: their
-    state, trial solution, right-hand side and Newmark operands zeroed."""
-    hold_at_rest((motion.u, motion.ud, motion.ua, motion.u_new, motion.tmp1, motion.tmp2,
-                  work.rhs), start, stop)
-
-
-@inlined
-def back_substitute(track: Track, fast: bool, b: np.ndarray, stop: int, end: int) -> None:
-    """The track's back substitution of ``b``'s rows ``end - 1`` down to ``stop``
-    (:func:`ttbpdem.linalg.backward_solve`; reassociated with ``fast``, the fast solver's:
-    :func:`~ttbpdem.linalg.backward_solve_reassociated`)."""
-    factor = track.effective
-    if fast:
-        backward_solve_reassociated(factor.up_ptr, factor.up_val, factor.inv_diag, b, stop,
-                                    end)
-    else:
-        backward_solve(factor.up_ptr, factor.up_val, factor.inv_diag, b, stop, end)
+def hold_behind(block: Block, start: int, stop: int) -> None:
+    """The DOFs ``start`` to ``stop - 1``, which leave the active rows, held at rest in
+    every lane: their state, trial solution, right-hand side and Newmark operands
+    zeroed."""
+    hold_at_rest((block.u, block.ud, block.ua, block.u_new, block.tmp1, block.tmp2,
+                  block.rhs), start, stop)
 
 
 @kernel
-def predict_track(track: Track, rails: Rails, wheels: Wheels, points: Points, motion: Motion,
-                  work: Work, fast: bool) -> None:
-    """The track's trial solution ``motion.u_new`` under the previous step's contact
-    loads: the forward substitution of every active row; the back substitution of the
-    rows under and ahead of the train (from ``wheels.rows[0]``) now, of those behind it
-    once the contact forces have converged (the forward result stays there till then;
-    ``fast``: :func:`back_substitute`'s)."""
-    lo, end, start, factor = wheels.rows[0], wheels.rows[1], wheels.rows[2], track.effective
-    rhs, load, on_rail, dofs = work.rhs, work.spread, points.on_rail, rails.dofs
-    element, shape, xi = wheels.element, wheels.shape, wheels.xi
-    newmark_rhs(track.indptr, track.indices, track.mass, track.damping, motion.tmp1,
-                motion.tmp2, rhs, start, end)
-    for k in range(element.size):
-        for p in range(on_rail.shape[1]):
-            spread(on_rail[k, p], shape[k], xi[k], load)
-            for a in range(10):
-                rhs[dofs[p % 2, element[k], a]] += load[a]
-    forward_solve(factor.first, factor.lo_ptr, factor.lo_val, factor.inv_diag, work.rhs, start,
-                  end)
-    motion.u_new[:] = work.rhs
-    back_substitute(track, fast, motion.u_new, lo, end)
+def first_live(lanes: Lanes) -> int:
+    """The first lane that runs (-1: none)."""
+    for c in range(LANES):
+        if lanes.live[c]:
+            return c
+    return -1
+
+
+@inlined
+def forward_substitute(track: Track, b: np.ndarray, start: int, end: int, single: bool
+                       ) -> None:
+    """The track's forward substitution of the rows ``start`` to ``end - 1`` of every lane
+    of ``b`` (n_dofs, LANES) (:func:`ttbpdem.linalg.forward_solve_lanes`; ``single``: of
+    lane 0 alone, :func:`~ttbpdem.linalg.forward_solve`)."""
+    f = track.effective
+    if single:
+        forward_solve(f.first, f.lo_ptr, f.lo_val, f.inv_diag, b[:, 0], start, end)
+    else:
+        forward_solve_lanes(f.first, f.lo_ptr, f.lo_val, f.inv_diag, b, start, end)
+
+
+@inlined
+def back_substitute(track: Track, b: np.ndarray, stop: int, end: int, single: bool) -> None:
+    """The track's back substitution of the rows ``end - 1`` down to ``stop`` of every lane
+    of ``b`` (:func:`ttbpdem.linalg.backward_solve_lanes`; ``single``: lane 0 alone,
+    :func:`~ttbpdem.linalg.backward_solve`)."""
+    f = track.effective
+    if single:
+        backward_solve(f.up_ptr, f.up_val, f.inv_diag, b[:, 0], stop, end)
+    else:
+        backward_solve_lanes(f.up_ptr, f.up_val, f.inv_diag, b, stop, end)
+
+
+@kernel
+def retire(block: Block, lanes: Lanes, lane: int, status: int, step: int, wheel: int
+           ) -> None:
+    """Lane ``lane`` ends with ``status`` at ``step`` (``wheel``: the failed wheel, or -1):
+    its columns of the block zeroed (a failed sample's state, which the lane kernels
+    would otherwise carry on solving)."""
+    lanes.live[lane] = False
+    lanes.running[lane] = False
+    lanes.status[lane] = status
+    lanes.step[lane] = step
+    lanes.wheel[lane] = wheel
+    for v in block:
+        v[:, lane] = 0.0
+
+
+@kernel
+def predict_track(track: Track, rails: Rails, states: tuple, block: Block, lanes: Lanes,
+                  lo: int, start: int, end: int, single: bool) -> None:
+    """Every lane's trial solution ``block.u_new`` under the previous step's contact loads:
+    the forward substitution of the active rows ``start`` to ``end - 1``; the back
+    substitution of the rows under and ahead of the train (from ``lo``) now, of those
+    behind it once the contact forces have converged (the forward result stays there
+    till then). ``single``: lane 0 runs alone (:func:`~ttbpdem.models.common.alone`)."""
+    rhs, dofs = block.rhs, rails.dofs
+    if single:
+        newmark_rhs(track.indptr, track.indices, track.mass, track.damping, block.tmp1[:, 0],
+                    block.tmp2[:, 0], rhs[:, 0], start, end)
+    else:
+        newmark_rhs_lanes(track.indptr, track.indices, track.mass, track.damping, block.tmp1,
+                          block.tmp2, rhs, start, end)
+    for c in range(LANES):
+        if not lanes.live[c]:
+            continue
+        wheels, points, work = states[c].wheels, states[c].points, states[c].work
+        load, on_rail, element, shape, xi = (work.spread, points.on_rail, wheels.element,
+                                             wheels.shape, wheels.xi)
+        for k in range(element.size):
+            for p in range(on_rail.shape[1]):
+                spread(on_rail[k, p], shape[k], xi[k], load)
+                for a in range(10):
+                    rhs[dofs[p % 2, element[k], a], c] += load[a]
+    forward_substitute(track, rhs, start, end, single)
+    block.u_new[:] = rhs
+    back_substitute(track, block.u_new, lo, end, single)
 
 
 @kernel
@@ -418,25 +485,33 @@ def local_rail_update(rails: Rails, wheels: Wheels, motion: Motion, work: Work) 
                 local[k, side, a] += acc[a]
 
 
-@inlined
-def exact_rail_update(track: Track, rails: Rails, wheels: Wheels, motion: Motion,
-                      work: Work, fast: bool) -> None:
-    """The local updates replaced by the exact solve of the rows under and ahead of the
-    train for the accumulated rail load increments ``work.corr`` (then zeroed; ``fast``:
-    :func:`back_substitute`'s)."""
-    lo, end, factor = wheels.rows[0], wheels.rows[1], track.effective
-    u_new, local, corr, dofs, element = (motion.u_new, work.local, work.corr, rails.dofs,
-                                         wheels.element)
-    for k in range(element.size):
-        for side in range(2):
-            for a in range(10):
-                u_new[dofs[side, element[k], a]] -= local[k, side, a]
-                local[k, side, a] = 0.0
-    forward_solve(factor.first, factor.lo_ptr, factor.lo_val, factor.inv_diag, corr, lo, end)
-    back_substitute(track, fast, corr, lo, end)
-    for i in range(lo, end):
-        u_new[i] += corr[i]
-        corr[i] = 0.0
+@kernel
+def exact_rail_update(track: Track, rails: Rails, states: tuple, block: Block, lanes: Lanes,
+                      lo: int, end: int, single: bool) -> None:
+    """The local updates of every lane with ``lanes.pending`` replaced by the exact solve
+    of the rows ``lo`` to ``end - 1`` (under and ahead of the train) for its accumulated
+    rail load increments ``block.corr`` (then zeroed), all lanes in one solve (the other
+    lanes' columns are zero)."""
+    dofs, corr, u_new = rails.dofs, block.corr, block.u_new
+    for c in range(LANES):
+        if not lanes.pending[c]:
+            continue
+        wheels, motion, work = states[c].wheels, states[c].motion, states[c].work
+        element, local, lane_u = wheels.element, work.local, motion.u_new
+        for k in range(element.size):
+            for side in range(2):
+                for a in range(10):
+                    lane_u[dofs[side, element[k], a]] -= local[k, side, a]
+                    local[k, side, a] = 0.0
+    forward_substitute(track, corr, lo, end, single)
+    back_substitute(track, corr, lo, end, single)
+    for c in range(LANES):
+        if not lanes.pending[c]:
+            continue
+        for i in range(lo, end):
+            u_new[i, c] += corr[i, c]
+            corr[i, c] = 0.0
+        lanes.pending[c] = False
 
 
 @inlined
@@ -469,12 +544,15 @@ SETTLED = 0.1
 
 
 @kernel
-def contact_iteration(system: System, state: State, step: int,
-                      diagnostics: Diagnostics) -> tuple[int, int]:
-    """The contact forces of ``step`` and the trial solution under them; returns
-    ``(status, wheel)``: 0 converged (iterations into ``diagnostics.iterations``), 1 not
-    converged (``diagnostics.failure``: the carrying point's contact angle and normal
-    force) and 3 off the contact table, at wheel ``2 k + side``.
+def contact_round(system: System, state: State, step: int, diagnostics: Diagnostics,
+                  lanes: Lanes, lane: int) -> tuple[int, int]:
+    """Lane ``lane``'s contact iteration of ``step`` up to its next exact update or its
+    end; returns ``(status, wheel)``: :data:`DONE` (converged, its iterations into
+    ``diagnostics.iterations``), :data:`EXACT_DUE` (converged on the local rail updates:
+    the exact update of :func:`exact_rail_update` is due, ``lanes.pending``, and the next
+    round goes on from it), :data:`NOT_CONVERGED` (``diagnostics.failure``: the carrying
+    point's contact angle and normal force) or :data:`OFF_TABLE`, at wheel ``2 k + side``.
+    The iteration's count and Aitken factor are the lane's ``lanes.it``, ``lanes.omega``.
 
     The force update is relaxed by Aitken's factor: near the flange the contact
     geometry changes steeply with the shift, which the wheelset Newton does not see, and
@@ -487,25 +565,24 @@ def contact_iteration(system: System, state: State, step: int,
     motion, wheels, points, work = state
     states, comp, dw, dr, f_v = points.state, points.compliance, work.dw, work.dr, work.forces
     beta = (2.0 / run.dt) / run.speed
-    it = 0
-    omega = 1.0
-    pending = False
+    it = lanes.it[lane]
+    omega = lanes.omega[lane]
     while True:
         left, worst, wheel = contact_states(system, state, step)
         if left:
-            return 3, wheel
-        if step == 0 or (worst <= contact.tolerance and not pending):
+            return OFF_TABLE, wheel
+        if step == 0 or (worst <= contact.tolerance and not lanes.pending[lane]):
             break
         if worst <= contact.tolerance:
-            exact_rail_update(track, rails, wheels, motion, work, contact.fast)
-            pending = False
-            continue
+            lanes.it[lane] = it
+            lanes.omega[lane] = omega
+            return EXACT_DUE, -1
         if it == contact.max_iterations:
             k = wheel // 2
             p = carrier(points.force[k], wheel % 2)
             diagnostics.failure[0] = points.state[k, p, WheelState.DT]
             diagnostics.failure[1] = points.force[k, p, 0]
-            return 1, wheel
+            return NOT_CONVERGED, wheel
         it += 1
         for k in range(states.shape[0]):
             if contact.fast and it > 1 and work.change[k] <= SETTLED * contact.tolerance:
@@ -529,62 +606,123 @@ def contact_iteration(system: System, state: State, step: int,
         rail_load_increments(rails, wheels, points, work)
         local_rail_update(rails, wheels, motion, work)
         vehicle_update(vehicles, points, motion)
-        pending = True
+        lanes.pending[lane] = True
     diagnostics.iterations[step] = it
-    return 0, -1
+    return DONE, -1
 
 
 @kernel
-def advance(motion: Motion, dt: float, start: int, end: int) -> bool:
-    """The Newmark update of the active rows (``start`` to ``end - 1``) and the vehicles
-    to the step's solution, and the next right-hand side's vectors; whether the state is
-    finite."""
-    u, ud, ua = motion.u[start:end], motion.ud[start:end], motion.ua[start:end]
-    total = newmark_advance(motion.u_new[start:end], u, ud, ua, dt)
-    newmark_operands(u, ud, ua, dt, motion.tmp1[start:end], motion.tmp2[start:end])
-    total += newmark_advance(motion.z_new.reshape(-1), motion.z.reshape(-1),
-                             motion.zd.reshape(-1), motion.za.reshape(-1), dt)
-    return np.isfinite(total)
+def iterate_contact(system: System, states: tuple, block: Block, step: int,
+                    diagnostics: tuple, lanes: Lanes, lo: int, end: int, single: bool
+                    ) -> None:
+    """The contact forces of ``step`` of every lane and the trial solutions under them:
+    each lane's :func:`contact_round` until it is done, the exact updates of the lanes
+    due one solve for all (:func:`exact_rail_update`); a lane that fails ends
+    (:func:`retire`). A lane's operations are those of its run alone, in the same order."""
+    for c in range(LANES):
+        lanes.running[c] = lanes.live[c]
+        lanes.pending[c] = False
+        lanes.it[c] = 0
+        lanes.omega[c] = 1.0
+    while True:
+        due = False
+        for c in range(LANES):
+            if not lanes.running[c]:
+                continue
+            status, wheel = contact_round(system, states[c], step, diagnostics[c], lanes, c)
+            if status == EXACT_DUE:
+                due = True
+                continue
+            lanes.running[c] = False
+            if status != DONE:
+                retire(block, lanes, c, status, step, wheel)
+        if not due:
+            return
+        exact_rail_update(system.track, system.rails, states, block, lanes, lo, end, single)
 
 
 @kernel
-def time_loop(system: System, excitation: Excitation, state: State, out: Responses,
-              diagnostics: Diagnostics) -> tuple[int, int, int]:
-    """Average-acceleration Newmark loop; returns ``(status, step, wheel)``: 0 ok,
-    1 contact did not converge (``diagnostics.failure``: the wheel's contact angle and
-    normal force), 2 non-finite state, 3 a wheel left the contact table.
+def advance(block: Block, states: tuple, lanes: Lanes, dt: float, start: int, end: int,
+            step: int) -> None:
+    """The Newmark update of the active rows (``start`` to ``end - 1``) of every lane and
+    of its vehicles to the step's solution, and the next right-hand side's vectors; a
+    lane whose state is no longer finite ends (:data:`NOT_FINITE`)."""
+    u, ud, ua = block.u[start:end], block.ud[start:end], block.ua[start:end]
+    total = newmark_advance(block.u_new[start:end].reshape(-1), u.reshape(-1), ud.reshape(-1),
+                            ua.reshape(-1), dt)
+    newmark_operands(u.reshape(-1), ud.reshape(-1), ua.reshape(-1), dt,
+                     block.tmp1[start:end].reshape(-1), block.tmp2[start:end].reshape(-1))
+    for c in range(LANES):
+        if not lanes.live[c]:
+            continue
+        motion = states[c].motion
+        vehicles = newmark_advance(motion.z_new.reshape(-1), motion.z.reshape(-1),
+                                   motion.zd.reshape(-1), motion.za.reshape(-1), dt)
+        track = np.isfinite(total) or np.isfinite(np.sum(u[:, c]))
+        if not (track and np.isfinite(vehicles)):
+            retire(block, lanes, c, NOT_FINITE, step, -1)
 
-    ``state.points.force`` holds the contact forces ``(N, F_xi, F_eta, M_zeta)`` of every
-    contact point at the start, ``state.motion`` the displacements at rest (zero from
-    ``run.active_end[0]`` on). The responses of every ``run.output_every``-th step go
-    into ``out``.
+
+@kernel
+def time_loop(system: System, excitations: tuple, states: tuple, block: Block, outs: tuple,
+              diagnostics: tuple, lanes: Lanes) -> None:
+    """Average-acceleration Newmark loop of every running lane (``excitations``,
+    ``states``, ``outs``, ``diagnostics``: a :class:`Excitation`, :class:`State`,
+    :class:`~ttbpdem.models.spatial.responses.Responses` and :class:`Diagnostics` per
+    lane), to the end or to its failure: ``lanes.status`` :data:`DONE`,
+    :data:`NOT_CONVERGED` (``diagnostics.failure``: the wheel's contact angle and normal
+    force), :data:`NOT_FINITE` or :data:`OFF_TABLE`, at ``lanes.step`` and ``lanes.wheel``.
+
+    The lanes run in lockstep: the train is at the same place in each, so the rows a
+    step solves are the same, and the structure's solves of all lanes are one pass of
+    the lane kernels of :mod:`ttbpdem.linalg` over the factor. ``state.points.force``
+    holds the contact forces ``(N, F_xi, F_eta, M_zeta)`` of every contact point at the
+    start, ``block.u`` the displacements at rest (zero from ``run.active_end[0]`` on).
+    The responses of every ``run.output_every``-th step go into ``outs``.
     """
     run, track, rails, vehicles, contact = system
-    motion, wheels, points, work = state
-    newmark_operands(motion.u, motion.ud, motion.ua, run.dt, motion.tmp1, motion.tmp2)
+    newmark_operands(block.u.reshape(-1), block.ud.reshape(-1), block.ua.reshape(-1), run.dt,
+                     block.tmp1.reshape(-1), block.tmp2.reshape(-1))
     n_out = 0
     for step in range(run.n_steps + 1):
-        locate_train(run, rails, excitation, step, wheels)
+        first = first_live(lanes)
+        if first < 0:
+            return
+        for c in range(LANES):
+            if lanes.live[c]:
+                locate_train(run, rails, excitations[c], step, states[c].wheels)
+                lanes.step[c] = step
+        rows = states[first].wheels.rows
+        lo, end, start = rows[0], rows[1], rows[2]
         if step > 0 and run.active_start[step] > run.active_start[step - 1]:
-            hold_behind(motion, work, run.active_start[step - 1], run.active_start[step])
+            hold_behind(block, run.active_start[step - 1], run.active_start[step])
+        single = alone(lanes.live)
         if step > 0:
             # structure and vehicles with the previous step's contact forces
-            predict_track(track, rails, wheels, points, motion, work, contact.fast)
-            predict_vehicles(vehicles, points, motion, work, run.dt)
+            predict_track(track, rails, states, block, lanes, lo, start, end, single)
+            for c in range(LANES):
+                if lanes.live[c]:
+                    predict_vehicles(vehicles, states[c].points, states[c].motion,
+                                     states[c].work, run.dt)
         else:
-            motion.u_new[:] = motion.u
-            motion.z_new[:, :] = motion.z
-        status, wheel = contact_iteration(system, state, step, diagnostics)
-        if status != 0:
-            return status, step, wheel
+            block.u_new[:] = block.u
+            for c in range(LANES):
+                if lanes.live[c]:
+                    states[c].motion.z_new[:, :] = states[c].motion.z
+        iterate_contact(system, states, block, step, diagnostics, lanes, lo, end, single)
         if step > 0:
-            back_substitute(track, contact.fast, motion.u_new, wheels.rows[2], wheels.rows[0])
-        # the forces the next step starts from
-        contact_loads(points, points.force, contact.head_height, points.on_wheelset,
-                      points.on_rail, work)
-        if step > 0 and not advance(motion, run.dt, wheels.rows[2], wheels.rows[1]):
-            return 2, step, -1
+            back_substitute(track, block.u_new, start, lo, single)
+        for c in range(LANES):
+            if lanes.live[c]:
+                # the forces the next step starts from
+                points = states[c].points
+                contact_loads(points, points.force, contact.head_height, points.on_wheelset,
+                              points.on_rail, states[c].work)
+        if step > 0:
+            advance(block, states, lanes, run.dt, start, end, step)
         if step % run.output_every == 0:
-            record(out, n_out, track, vehicles, points, motion, diagnostics.lifted)
+            for c in range(LANES):
+                if lanes.live[c]:
+                    record(outs[c], n_out, track, vehicles, states[c].points,
+                           states[c].motion, diagnostics[c].lifted)
             n_out += 1
-    return 0, run.n_steps, -1

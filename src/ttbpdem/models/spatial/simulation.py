@@ -10,20 +10,26 @@ equilibrium and its start-up transient would swamp the response.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 
 import numpy as np
 
 from ttbpdem.contact.kernels import interp_slope_uniform, interp_uniform
+from ttbpdem.linalg import LANES
 from ttbpdem.models import SimulationDiverged, uniform_grid
 
 from .assembly import Model
-from .loop import time_loop
+from .loop import DONE, NOT_CONVERGED, NOT_FINITE, time_loop
 from .responses import allocate
 from .static import static_equilibrium
-from .structures import Diagnostics, Excitation, state, system
+from .structures import Diagnostics, Excitation, block, lanes, state, system
 
-__all__ = ["IRREGULARITIES", "excitation", "fade_in", "run", "simulate"]
+__all__ = ["IRREGULARITIES", "excitation", "fade_in", "run", "run_lanes", "simulate",
+           "simulate_samples"]
+
+#: A run's rail irregularities (``x`` and the mapping of :data:`IRREGULARITIES`, or
+#: None for a smooth track) and the lateral shift of its wheelsets at ``t = 0`` (m).
+Sample = tuple[np.ndarray | None, Mapping[str, np.ndarray] | None, float]
 
 #: Rail irregularities a run reads (all four, Eq. 33).
 IRREGULARITIES: tuple[str, ...] = ("vertical_left", "vertical_right", "lateral_left",
@@ -98,7 +104,7 @@ def _diverged(model: Model, status: int, step: int, wheel: int,
     if wheel >= 0:
         k, side = divmod(int(wheel), 2)
         where = f"vehicle {k // 4 + 1} wheelset {k % 4 + 1} ({('left', 'right')[side]} wheel)"
-    if status == 1:
+    if status == NOT_CONVERGED:
         angle = np.degrees(failure[0])
         cause = ("on its flange: a flange impact within one time step, which a shorter "
                  "simulation.dt (2.5e-4 s) resolves, or the onset of a flange climb"
@@ -107,7 +113,7 @@ def _diverged(model: Model, status: int, step: int, wheel: int,
             f"contact iteration did not converge in {model.max_iterations} iterations at "
             f"step {step} (t = {t:.4f} s), worst at {where}, in contact at {angle:.0f} "
             f"degrees with {failure[1] / 1e3:.0f} kN, {cause}")
-    if status == 2:
+    if status == NOT_FINITE:
         return SimulationDiverged(f"non-finite state at step {step} (t = {t:.4f} s)")
     lim = model.table_y0, model.table_y0 + model.table_dy * (model.table.shape[2] - 1)
     return SimulationDiverged(
@@ -115,28 +121,82 @@ def _diverged(model: Model, status: int, step: int, wheel: int,
         f"{lim[1]:.4f}] m at t = {t:.4f} s (derailment, or widen contact.lateral_shift)")
 
 
+def run_lanes(model: Model, samples: Sequence[Sample]
+              ) -> list[dict[str, np.ndarray] | Exception]:
+    """Up to :data:`~ttbpdem.linalg.LANES` runs in one time loop, each a lane: each run's
+    :func:`simulate` result, or the error it failed with (the others run on).
+
+    The lanes share the structure's solves (:func:`~ttbpdem.models.spatial.loop.
+    time_loop`); a lane's operations are those of its run alone, in the same order, so
+    its results do not depend on the runs beside it.
+    """
+    if not 1 <= len(samples) <= LANES:
+        raise ValueError(f"a time loop runs 1 to {LANES} samples, got {len(samples)}")
+    n_out = model.n_steps // model.output_every + 1
+    sizes = {"span": model.n_spans, "vehicle": model.n_vehicles, "wheelset": 4, "side": 2}
+    vectors = block(model.n_dofs)
+    results: list[dict[str, np.ndarray] | Exception | None] = [None] * len(samples)
+    excitations, states, outs, diagnostics, lanes_of = [], [], [], [], []
+    for i, (x, rails, shift) in enumerate(samples):
+        try:
+            ex = excitation(model, x, rails)
+        except ValueError as err:
+            results[i] = err
+            continue
+        ex = ex._replace(values=fade_in(ex.values, ex.x0 + ex.dx * np.arange(ex.values.shape[1]),
+                                        model.x_start, model.lateral_ramp))
+        u, z, forces = _starting_forces(model, ex, shift)
+        lanes_of.append(i)
+        excitations.append(ex)
+        states.append(state(vectors, len(states), u, z, forces))
+        outs.append(allocate(n_out, sizes))
+        diagnostics.append(Diagnostics(np.zeros(model.n_steps + 1, dtype=np.int64),
+                                       np.zeros((model.n_vehicles, 4, 2), dtype=np.int64),
+                                       np.zeros(2)))
+    n = len(states)
+    if n == 0:
+        return results  # type: ignore[return-value]
+    loop = lanes(n)
+
+    def padded(items: list) -> tuple:    # the lanes past n are never read
+        return tuple(items + [items[0]] * (LANES - n))
+
+    time_loop(system(model), padded(excitations), padded(states), vectors, padded(outs),
+              padded(diagnostics), loop)
+    for c, i in enumerate(lanes_of):
+        if loop.status[c] != DONE:
+            results[i] = _diverged(model, int(loop.status[c]), int(loop.step[c]),
+                                   int(loop.wheel[c]), diagnostics[c].failure)
+            continue
+        result = outs[c]._asdict()
+        result["time"] = np.arange(n_out) * model.output_every * model.dt
+        result["wheel_lift"] = diagnostics[c].lifted
+        result["contact_iterations"] = diagnostics[c].iterations
+        results[i] = result
+    return results  # type: ignore[return-value]
+
+
 def run(model: Model, x: np.ndarray | None, rails: Mapping[str, np.ndarray] | None,
         initial_lateral_shift: float = 0.0) -> dict[str, np.ndarray]:
     """:func:`simulate` with every wheelset shifted laterally by ``initial_lateral_shift``
     (m, positive left) at ``t = 0`` out of its static position: the release of the
     stability and kinematic-oscillation checks."""
-    ex = excitation(model, x, rails)
-    ex = ex._replace(values=fade_in(ex.values, ex.x0 + ex.dx * np.arange(ex.values.shape[1]),
-                                    model.x_start, model.lateral_ramp))
-    u, z, forces = _starting_forces(model, ex, initial_lateral_shift)
-    n_out = model.n_steps // model.output_every + 1
-    out = allocate(n_out, {"span": model.n_spans, "vehicle": model.n_vehicles,
-                           "wheelset": 4, "side": 2})
-    diagnostics = Diagnostics(np.zeros(model.n_steps + 1, dtype=np.int64),
-                              np.zeros((model.n_vehicles, 4, 2), dtype=np.int64), np.zeros(2))
-    status, step, wheel = time_loop(system(model), ex, state(u, z, forces), out, diagnostics)
-    if status != 0:
-        raise _diverged(model, status, step, wheel, diagnostics.failure)
-    result = out._asdict()
-    result["time"] = np.arange(n_out) * model.output_every * model.dt
-    result["wheel_lift"] = diagnostics.lifted
-    result["contact_iterations"] = diagnostics.iterations
-    return result
+    out = run_lanes(model, [(x, rails, initial_lateral_shift)])[0]
+    if isinstance(out, Exception):
+        raise out
+    return out
+
+
+def simulate_samples(model: Model, x: np.ndarray | None,
+                     rails: Sequence[Mapping[str, np.ndarray] | None]
+                     ) -> list[dict[str, np.ndarray] | Exception]:
+    """Run several samples, :data:`~ttbpdem.linalg.LANES` at a time in one time loop
+    (:func:`run_lanes`); each sample's :func:`simulate` result, or the error it failed
+    with (the others run on: a failure is the sample's own)."""
+    out: list[dict[str, np.ndarray] | Exception] = []
+    for g in range(0, len(rails), LANES):
+        out += run_lanes(model, [(x, r, 0.0) for r in rails[g:g + LANES]])
+    return out
 
 
 def simulate(model: Model, x: np.ndarray | None,

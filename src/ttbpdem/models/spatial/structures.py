@@ -4,11 +4,14 @@ The constant ones, from the built :class:`~ttbpdem.models.spatial.assembly.Model
 (:func:`system`): the run's time stepping (:class:`Run`), the track-bridge structure's
 Newmark operators (:class:`Track`), the two rails (:class:`Rails`), the vehicles
 (:class:`Vehicles`) and the wheel/rail contact (:class:`Contact`), together a
-:class:`System`. Per sample: the rail irregularities (:class:`Excitation`) and the
-mutable :class:`State` (:func:`state`): the Newmark state (:class:`Motion`), where the
-wheelsets stand in the step (:class:`Wheels`), the contact points (:class:`Points`)
-and the loop's work arrays (:class:`Work`); the run's :class:`Diagnostics`. The
-responses are :class:`ttbpdem.models.spatial.responses.Responses`.
+:class:`System`. The samples of one time loop (up to :data:`~ttbpdem.linalg.LANES`,
+each a lane) share the :class:`Block` of their track-bridge vectors, a column each, and
+the loop's :class:`Lanes`. Per sample: the rail irregularities (:class:`Excitation`) and
+the mutable :class:`State` (:func:`state`): the Newmark state (:class:`Motion`, its
+track-bridge vectors the sample's columns of the block), where the wheelsets stand in
+the step (:class:`Wheels`), the contact points (:class:`Points`) and the loop's work
+arrays (:class:`Work`); the run's :class:`Diagnostics`. The responses are
+:class:`ttbpdem.models.spatial.responses.Responses`.
 
 Contact points of a wheelset: left and right tread, then left and right flange where
 the table has a flange region (point ``p``: side ``p % 2``, region ``p // 2``).
@@ -21,15 +24,17 @@ from typing import TYPE_CHECKING, NamedTuple
 import numba
 import numpy as np
 
+from ttbpdem.linalg import LANES
+
 from ..common import EnvelopeFactor
 from .table import N_STATE
 
 if TYPE_CHECKING:
     from .assembly import Model
 
-__all__ = ["Contact", "Diagnostics", "Excitation", "Motion", "Points", "Rails", "Run",
-           "State", "System", "Track", "Vehicles", "Wheels", "Work", "inlined", "state",
-           "system", "wheels"]
+__all__ = ["Block", "Contact", "Diagnostics", "Excitation", "Lanes", "Motion", "Points",
+           "Rails", "Run", "State", "System", "Track", "Vehicles", "Wheels", "Work", "block",
+           "inlined", "lanes", "state", "system", "wheels"]
 
 #: :data:`ttbpdem.jit.kernel` compiled into its numba callers (``inline="always"``)
 #: rather than called: for the kernels a contact iteration runs many times, each call of
@@ -119,10 +124,40 @@ class Excitation(NamedTuple):
     values: np.ndarray              # (4, nx) m
 
 
+class Block(NamedTuple):
+    """The track-bridge vectors of a loop's lanes, one column each (n_dofs,
+    :data:`~ttbpdem.linalg.LANES`): what :class:`Motion` and :class:`Work` of a lane view
+    as its column, which the structure's solves take all at once."""
+
+    u: np.ndarray
+    ud: np.ndarray
+    ua: np.ndarray
+    u_new: np.ndarray
+    tmp1: np.ndarray
+    tmp2: np.ndarray
+    rhs: np.ndarray
+    corr: np.ndarray
+
+
+class Lanes(NamedTuple):
+    """Each lane of a loop: whether it runs, how it ended, and its contact iteration."""
+
+    live: np.ndarray                # (LANES,) bool: the lane's sample runs
+    status: np.ndarray              # (LANES,) int: 0 ran through, else the failure
+    step: np.ndarray                # (LANES,) int: the step it ended at
+    wheel: np.ndarray               # (LANES,) int: the failed wheel (2 k + side), or -1
+    running: np.ndarray             # (LANES,) bool: its contact iteration goes on
+    pending: np.ndarray             # (LANES,) bool: converged on local rail updates, the
+                                    # exact update due
+    it: np.ndarray                  # (LANES,) int: contact iterations of the step
+    omega: np.ndarray               # (LANES,) its Aitken factor
+
+
 class Motion(NamedTuple):
     """Newmark state of the track and bridge (``u``, m and rad, with its rates) and of
     the vehicles (``z``), the step's trial solutions ``u_new``, ``z_new`` and the
-    vectors of the next step's right-hand side (:func:`ttbpdem.linalg.newmark_operands`)."""
+    vectors of the next step's right-hand side (:func:`ttbpdem.linalg.newmark_operands`);
+    the track-bridge vectors are the lane's columns of the :class:`Block`."""
 
     u: np.ndarray                   # (n_dofs,)
     ud: np.ndarray
@@ -166,7 +201,8 @@ class Points(NamedTuple):
 
 
 class Work(NamedTuple):
-    """Work arrays of the loop's kernels."""
+    """Work arrays of the loop's kernels (``rhs`` and ``corr`` the lane's columns of the
+    :class:`Block`)."""
 
     rhs: np.ndarray                 # (n_dofs,)
     vel: np.ndarray                 # (n_dofs,) track velocities at the wheels' elements
@@ -232,22 +268,38 @@ def wheels(n_wheelsets: int) -> Wheels:
                   np.zeros((n_wheelsets, 2, 3)), np.zeros(3, dtype=np.int64))
 
 
-def state(u: np.ndarray, z: np.ndarray, forces: np.ndarray) -> State:
-    """The state of a run from the track and vehicle displacements ``u`` (n_dofs,),
-    ``z`` (n_vehicles, 38) and the contact forces ``forces`` (n_wheelsets, n_points, 4)
-    at ``t = 0``, at rest; the work arrays zeroed."""
+def block(n_dofs: int) -> Block:
+    """A zeroed :class:`Block` of ``n_dofs`` rows."""
+    return Block(*(np.zeros((n_dofs, LANES)) for _ in Block._fields))
+
+
+def lanes(n_live: int) -> Lanes:
+    """:class:`Lanes` with the first ``n_live`` running."""
+    live = np.arange(LANES) < n_live
+    return Lanes(live, np.zeros(LANES, dtype=np.int64), np.zeros(LANES, dtype=np.int64),
+                 np.full(LANES, -1, dtype=np.int64), live.copy(), np.zeros(LANES, dtype=bool),
+                 np.zeros(LANES, dtype=np.int64), np.ones(LANES))
+
+
+def state(vectors: Block, lane: int, u: np.ndarray, z: np.ndarray, forces: np.ndarray
+          ) -> State:
+    """The state of lane ``lane`` of ``vectors`` from the track and vehicle displacements
+    ``u`` (n_dofs,, into its column), ``z`` (n_vehicles, 38) and the contact forces
+    ``forces`` (n_wheelsets, n_points, 4) at ``t = 0``, at rest; the work arrays zeroed."""
     n = u.size
     n_ws, n_p = forces.shape[:2]
     m = 3 * n_p
+    col = {name: getattr(vectors, name)[:, lane] for name in Block._fields}
+    col["u"][:] = u
 
     def per_point(*shape: int) -> np.ndarray:
         return np.zeros((n_ws, n_p, *shape))
 
-    motion = Motion(u, np.zeros(n), np.zeros(n), z, np.zeros_like(z), np.zeros_like(z),
-                    np.zeros(n), np.zeros_like(z), np.zeros(n), np.zeros(n))
+    motion = Motion(col["u"], col["ud"], col["ua"], z, np.zeros_like(z), np.zeros_like(z),
+                    col["u_new"], np.zeros_like(z), col["tmp1"], col["tmp2"])
     points = Points(per_point(N_STATE), forces, per_point(5), per_point(3), per_point(5),
                     per_point(3), per_point(4), per_point(3), np.zeros((n_ws, m, m)))
-    work = Work(np.zeros(n), np.zeros(n), np.zeros(n), np.zeros((n_ws, 2, 10)),
+    work = Work(col["rhs"], np.zeros(n), col["corr"], np.zeros((n_ws, 2, 10)),
                 np.zeros((n_ws, 2, 10)), np.zeros(z.shape[1]), np.zeros((2, 5)), np.zeros(11),
                 np.zeros(4), np.zeros((n_p, 4)), np.zeros(10), np.zeros((n_p, 3, 10)),
                 np.zeros((n_p, 3, 5)), np.zeros((n_p, 3, 3)), np.zeros((n_p, 3, 5)),
