@@ -154,3 +154,17 @@ def test_the_reliability_bound_counts_each_failed_sample_beyond_the_limit():
     assert bound.attrs["n_failed"] == 4 and bound.attrs["n_samples"] == n
     with pytest.raises(ValueError, match="mcm_failed must be >= 0"):
         reliability_response(pdem_x, np.full(50, 0.02), mcm_x, limits, mcm_failed=-1, **kw)
+
+
+def test_batches_with_and_without_the_failure_variable_read_together(recorded, tmp_path):
+    """A run resumed across the change: its older batches have no ``failure``."""
+    ds, alone, _ = recorded
+    new = tmp_path / "batch-0000.nc"
+    write_dataset(annotate(ds, title="samples"), new)
+    old = alone.isel(point=[0, 1, 2]).drop_vars("failure").assign_coords(
+        point=("point", [5, 6, 7], alone["point"].attrs))
+    write_dataset(annotate(old, title="samples"), tmp_path / "batch-0001.nc")
+    samples = sample_batches(small_config("record", 8), "mcm",
+                             [str(new), str(tmp_path / "batch-0001.nc")])
+    assert list(samples["point"].values) == [0, 1, 2, 4, 5, 6, 7]
+    assert list(samples.attrs["failed_points"]) == [FAILED]

@@ -164,8 +164,8 @@ FAILURE = "failure"
 def _with_failure(ds: xr.Dataset) -> xr.Dataset:
     """A batch file's dataset with its :data:`FAILURE` variable (all ran where it has
     none: a file written before the variable was)."""
-    if FAILURE in ds:
-        return ds
+    if FAILURE in ds:    # loaded: dask cannot chunk strings, and it is one per sample
+        return ds.assign({FAILURE: ds[FAILURE].load()})
     return ds.assign({FAILURE: ("point", np.full(ds.sizes["point"], "", dtype=object),
                                 {"long_name": "why the sample failed (empty: it ran)"})})
 

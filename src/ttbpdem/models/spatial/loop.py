@@ -170,9 +170,12 @@ def forward_substitute(track: Track, b: np.ndarray, start: int, end: int, single
                        ) -> None:
     """The track's forward substitution of the rows ``start`` to ``end - 1`` of every lane
     of ``b`` (n_dofs, LANES) (:func:`ttbpdem.linalg.forward_solve_lanes`; ``single``: of
-    lane 0 alone, :func:`~ttbpdem.linalg.forward_solve`)."""
+    lane 0 alone, :func:`~ttbpdem.linalg.forward_solve`, on a one-column block
+    contiguous)."""
     f = track.effective
-    if single:
+    if single and b.shape[1] == 1:
+        forward_solve(f.first, f.lo_ptr, f.lo_val, f.inv_diag, b.reshape(-1), start, end)
+    elif single:
         forward_solve(f.first, f.lo_ptr, f.lo_val, f.inv_diag, b[:, 0], start, end)
     else:
         forward_solve_lanes(f.first, f.lo_ptr, f.lo_val, f.inv_diag, b, start, end)
@@ -182,9 +185,11 @@ def forward_substitute(track: Track, b: np.ndarray, start: int, end: int, single
 def back_substitute(track: Track, b: np.ndarray, stop: int, end: int, single: bool) -> None:
     """The track's back substitution of the rows ``end - 1`` down to ``stop`` of every lane
     of ``b`` (:func:`ttbpdem.linalg.backward_solve_lanes`; ``single``: lane 0 alone,
-    :func:`~ttbpdem.linalg.backward_solve`)."""
+    :func:`~ttbpdem.linalg.backward_solve`, on a one-column block contiguous)."""
     f = track.effective
-    if single:
+    if single and b.shape[1] == 1:
+        backward_solve(f.up_ptr, f.up_val, f.inv_diag, b.reshape(-1), stop, end)
+    elif single:
         backward_solve(f.up_ptr, f.up_val, f.inv_diag, b[:, 0], stop, end)
     else:
         backward_solve_lanes(f.up_ptr, f.up_val, f.inv_diag, b, stop, end)
@@ -214,7 +219,10 @@ def predict_track(track: Track, rails: Rails, states: tuple, block: Block, lanes
     behind it once the contact forces have converged (the forward result stays there
     till then). ``single``: lane 0 runs alone (:func:`~ttbpdem.models.common.alone`)."""
     rhs, dofs = block.rhs, rails.dofs
-    if single:
+    if single and rhs.shape[1] == 1:
+        newmark_rhs(track.indptr, track.indices, track.mass, track.damping,
+                    block.tmp1.reshape(-1), block.tmp2.reshape(-1), rhs.reshape(-1), start, end)
+    elif single:
         newmark_rhs(track.indptr, track.indices, track.mass, track.damping, block.tmp1[:, 0],
                     block.tmp2[:, 0], rhs[:, 0], start, end)
     else:
@@ -232,7 +240,7 @@ def predict_track(track: Track, rails: Rails, states: tuple, block: Block, lanes
                 for a in range(10):
                     rhs[dofs[p % 2, element[k], a], c] += load[a]
     forward_substitute(track, rhs, start, end, single)
-    block.u_new[:] = rhs
+    block.u_new[start:end] = rhs[start:end]     # the rest is zero in both
     back_substitute(track, block.u_new, lo, end, single)
 
 

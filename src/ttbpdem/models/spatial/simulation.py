@@ -134,7 +134,7 @@ def run_lanes(model: Model, samples: Sequence[Sample]
         raise ValueError(f"a time loop runs 1 to {LANES} samples, got {len(samples)}")
     n_out = model.n_steps // model.output_every + 1
     sizes = {"span": model.n_spans, "vehicle": model.n_vehicles, "wheelset": 4, "side": 2}
-    vectors = block(model.n_dofs)
+    vectors = block(model.n_dofs, len(samples))
     results: list[dict[str, np.ndarray] | Exception | None] = [None] * len(samples)
     excitations, states, outs, diagnostics, lanes_of = [], [], [], [], []
     for i, (x, rails, shift) in enumerate(samples):

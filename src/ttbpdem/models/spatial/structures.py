@@ -126,8 +126,9 @@ class Excitation(NamedTuple):
 
 class Block(NamedTuple):
     """The track-bridge vectors of a loop's lanes, one column each (n_dofs,
-    :data:`~ttbpdem.linalg.LANES`): what :class:`Motion` and :class:`Work` of a lane view
-    as its column, which the structure's solves take all at once."""
+    :data:`~ttbpdem.linalg.LANES`; one column for a run on its own): what
+    :class:`Motion` and :class:`Work` of a lane view as its column, which the
+    structure's solves take all at once."""
 
     u: np.ndarray
     ud: np.ndarray
@@ -268,9 +269,12 @@ def wheels(n_wheelsets: int) -> Wheels:
                   np.zeros((n_wheelsets, 2, 3)), np.zeros(3, dtype=np.int64))
 
 
-def block(n_dofs: int) -> Block:
-    """A zeroed :class:`Block` of ``n_dofs`` rows."""
-    return Block(*(np.zeros((n_dofs, LANES)) for _ in Block._fields))
+def block(n_dofs: int, n_lanes: int) -> Block:
+    """A zeroed :class:`Block` of ``n_dofs`` rows for ``n_lanes`` samples: one column for
+    a run on its own (its vectors then as dense as a single loop's: with four columns
+    its solves read a cache line per row, and it ran a fifth slower), else
+    :data:`~ttbpdem.linalg.LANES` (what the lane kernels take)."""
+    return Block(*(np.zeros((n_dofs, 1 if n_lanes == 1 else LANES)) for _ in Block._fields))
 
 
 def lanes(n_live: int) -> Lanes:
