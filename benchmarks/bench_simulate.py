@@ -82,6 +82,9 @@ def main() -> None:
     print(f"points + irregularities stages: {time.perf_counter() - start:.2f} s")
 
     simulate(model, *samples[0])                         # numba cache load / compile
+    size = module.group_size
+    if size > 1:    # a group's arrays are typed apart from a run on its own's: compiled apart
+        module.simulate_samples(model, samples[0][0], [rails for _, rails in samples[:2]])
     times = []
     for a in samples[1:args.samples + 1]:
         start = time.perf_counter()
@@ -89,7 +92,6 @@ def main() -> None:
         times.append(time.perf_counter() - start)
     print(f"1 core, one sample at a time: {sum(times) / len(times):.3f} s per sample (mean "
           f"of {len(times)}, min {min(times):.3f} s)")
-    size = module.group_size
     if size > 1:
         times = []
         for x, rails in batch.sample_groups(samples[1:args.samples + 1], size):

@@ -54,10 +54,13 @@ def read_table(path: Path) -> pd.DataFrame:
 def comparison_rows(frame: pd.DataFrame, run: str) -> pd.DataFrame:
     """One row per response of a ``comparison.csv`` (long format: ``response, quantity,
     value, units``): the largest PDEM-MCM deviations of std and mean over the run and
-    MCM's own std errors, in percent of MCM's peak, with the sample counts and the
-    PDEM and MCM wall times in hours."""
+    MCM's own std errors, in percent of MCM's peak, with the sample counts (the MCM
+    samples that ran, and those that failed where some did) and the PDEM and MCM wall
+    times in hours."""
     wide = frame.pivot(index="response", columns="quantity", values="value")
     wide = wide.loc[list(dict.fromkeys(frame["response"]))]
+    failed = (wide["mcm_failed_samples"].to_numpy() if "mcm_failed_samples" in wide
+              else [0] * len(wide))
     pct = 100.0
     return pd.DataFrame({
         "run": run,
@@ -66,8 +69,9 @@ def comparison_rows(frame: pd.DataFrame, run: str) -> pd.DataFrame:
         "std: MCM's own error (%)": pct * wide["mcm_std_sampling_error"].to_numpy(),
         "mean: PDEM-MCM (%)": pct * wide["mean_max_rel_deviation"].to_numpy(),
         "mean: MCM's own error (%)": pct * wide["mcm_mean_sampling_error"].to_numpy(),
-        "points / samples": [f"{p:.0f} / {s:.0f}" for p, s in
-                             zip(wide["n_points"], wide["n_samples"], strict=True)],
+        "points / samples": [f"{p:.0f} / {s:.0f}" + (f" (+{f:.0f} failed)" if f else "")
+                             for p, s, f in zip(wide["n_points"], wide["n_samples"], failed,
+                                                strict=True)],
         "PDEM / MCM wall time (h)": [f"{a / 3600:.3g} / {b / 3600:.3g}" for a, b in
                                      zip(wide["wall_time_pdem"], wide["wall_time_mcm"],
                                          strict=True)],

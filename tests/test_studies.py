@@ -60,3 +60,16 @@ def test_comparison_rows_in_percent_and_hours(tables):
     assert row["mean: MCM's own error (%)"] == pytest.approx(0.2)
     assert row["points / samples"] == "400 / 9999"
     assert row["PDEM / MCM wall time (h)"] == "31 / 680"
+
+
+def test_comparison_rows_count_the_failed_mcm_samples(tables):
+    """A run whose MCM samples failed in part (``simulation.on_failure: record``) says so."""
+    quantities = ["std_max_rel_deviation", "mcm_std_sampling_error", "mean_max_rel_deviation",
+                  "mcm_mean_sampling_error", "n_points", "n_samples", "wall_time_pdem",
+                  "wall_time_mcm", "mcm_failed_samples"]
+    frame = pd.DataFrame({"response": ["a"] * 9, "quantity": quantities,
+                          "value": [0.01, 0.02, 0.001, 0.002, 401, 1996, 3600, 7200, 4]})
+    assert tables.comparison_rows(frame, "run").iloc[0]["points / samples"] == \
+        "401 / 1996 (+4 failed)"
+    frame.loc[8, "value"] = 0
+    assert tables.comparison_rows(frame, "run").iloc[0]["points / samples"] == "401 / 1996"
