@@ -30,16 +30,19 @@ from ttbpdem.storage import read_dataset, write_csv
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parents[1]
 
-#: The run's config: the paper's case with 2000 MCM samples (README.md).
-OVERRIDES = {"points": {"mcm": {"n_samples": 2000}}, "summary": {"enabled": False}}
+def run_config(**simulation: object) -> dict:
+    """The run's config (README.md): the paper's case with 2000 MCM samples, and
+    ``simulation`` keys over it (``rerun_failed.py``'s ``on_failure``)."""
+    return load_config(ROOT / "config" / "config.yaml", ROOT / "config" / "paper.yaml",
+                       overrides={"points": {"mcm": {"n_samples": 2000}},
+                                  "summary": {"enabled": False}, "simulation": simulation})
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("results", type=Path, help="the run's results/paper folder")
     args = parser.parse_args()
-    config = load_config(ROOT / "config" / "config.yaml", ROOT / "config" / "paper.yaml",
-                         overrides=OVERRIDES)
+    config = run_config()
     names = list(config["responses"])
     pdem_paths = sorted(str(p) for p in (args.results / "samples" / "pdem").glob("batch-*.nc"))
     mcm_paths = sorted(str(p) for p in (args.results / "samples" / "mcm").glob("batch-*.nc"))

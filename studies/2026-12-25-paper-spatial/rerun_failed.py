@@ -23,16 +23,11 @@ from ttbpdem.batch import SINGLE_THREAD_ENV
 
 os.environ.update(SINGLE_THREAD_ENV)  # before numpy / numba start their thread pools
 
+from compare import run_config  # noqa: E402  (this folder's, beside this script)
+
 from ttbpdem.batch import batch_slices  # noqa: E402
-from ttbpdem.config import load_config  # noqa: E402
 from ttbpdem.stages.simulation import simulate_batch  # noqa: E402
 from ttbpdem.storage import read_dataset, write_dataset  # noqa: E402
-
-HERE = Path(__file__).resolve().parent
-ROOT = HERE.parents[1]
-
-#: The run's config: the paper's case with 2000 MCM samples (README.md).
-OVERRIDES = {"points": {"mcm": {"n_samples": 2000}}, "summary": {"enabled": False}}
 
 
 def main() -> None:
@@ -40,8 +35,7 @@ def main() -> None:
     parser.add_argument("results", type=Path, help="the run's results/paper folder")
     parser.add_argument("--threads", type=int, default=2, help="Dask worker processes")
     args = parser.parse_args()
-    config = load_config(ROOT / "config" / "config.yaml", ROOT / "config" / "paper.yaml",
-                         overrides={**OVERRIDES, "simulation": {"on_failure": "record"}})
+    config = run_config(on_failure="record")
     irregularities = read_dataset(args.results / "mcm_irregularities.nc")
     table = read_dataset(args.results / "contact_table.nc")
     folder = args.results / "samples" / "mcm"
